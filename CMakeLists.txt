@@ -1,0 +1,106 @@
+cmake_minimum_required(VERSION 3.25)
+project(tooluse VERSION 0.1.0 LANGUAGES C CXX)  # C: PCL's VTK config asks for MPI C
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+option(TOOLUSE_BUILD_TESTS "Build the test suite" ${PROJECT_IS_TOP_LEVEL})
+option(TOOLUSE_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ${PROJECT_IS_TOP_LEVEL})
+option(TOOLUSE_BUILD_EXAMPLES "Build the examples" ${PROJECT_IS_TOP_LEVEL})
+option(TOOLUSE_BUILD_APPS "Build the tooluse command-line program and the demo" ${PROJECT_IS_TOP_LEVEL})
+option(TOOLUSE_SANITIZE "Build the project's own binaries with ASan + UBSan" OFF)
+set(TOOLUSE_ASSETS_DIR "${PROJECT_SOURCE_DIR}/../shared/assets" CACHE PATH
+    "Folder with the PR2 URDF and the YCB objects; tests that need it register only when it exists")
+if(DEFINED ENV{TOOLUSE_ASSETS_DIR} AND NOT TOOLUSE_ASSETS_DIR_FROM_ENV_DONE)
+  set(TOOLUSE_ASSETS_DIR "$ENV{TOOLUSE_ASSETS_DIR}" CACHE PATH "" FORCE)
+  set(TOOLUSE_ASSETS_DIR_FROM_ENV_DONE ON CACHE INTERNAL "")
+endif()
+get_filename_component(TOOLUSE_ASSETS_DIR "${TOOLUSE_ASSETS_DIR}" ABSOLUTE)
+
+list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
+include(tooluseDependencies)   # the same file the installed config uses
+tooluse_find_dependencies(core fit perception kinematics sim io)
+
+# ---------------------------------------------------------------------------------------------
+# The library: header-only INTERFACE targets, one per component, plus the umbrella.
+# Each component names only the dependencies its headers include.
+set(tooluse_components core fit perception kinematics sim io)
+add_library(tooluse_core INTERFACE)
+target_include_directories(tooluse_core INTERFACE
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(tooluse_core INTERFACE cxx_std_20)
+target_link_libraries(tooluse_core INTERFACE Eigen3::Eigen)
+
+add_library(tooluse_fit INTERFACE)
+target_link_libraries(tooluse_fit INTERFACE tooluse_core Ceres::ceres)
+
+add_library(tooluse_perception INTERFACE)
+target_link_libraries(tooluse_perception INTERFACE tooluse_core ${TOOLUSE_PCL_TARGETS})
+
+add_library(tooluse_kinematics INTERFACE)
+target_link_libraries(tooluse_kinematics INTERFACE tooluse_core urdfdom::urdfdom_model)
+
+add_library(tooluse_sim INTERFACE)
+target_link_libraries(tooluse_sim INTERFACE tooluse_core PkgConfig::BULLET)
+
+add_library(tooluse_io INTERFACE)
+target_link_libraries(tooluse_io INTERFACE tooluse_core nlohmann_json::nlohmann_json PkgConfig::STB)
+
+add_library(tooluse_tooluse INTERFACE)
+foreach(c IN LISTS tooluse_components)
+  set_target_properties(tooluse_${c} PROPERTIES EXPORT_NAME ${c})
+  add_library(tooluse::${c} ALIAS tooluse_${c})
+  target_link_libraries(tooluse_tooluse INTERFACE tooluse_${c})
+endforeach()
+set_target_properties(tooluse_tooluse PROPERTIES EXPORT_NAME tooluse)
+add_library(tooluse::tooluse ALIAS tooluse_tooluse)
+
+# ---------------------------------------------------------------------------------------------
+# Flags for the project's own binaries only (never through the exported interface).
+add_library(tooluse_build_flags INTERFACE)
+target_compile_options(tooluse_build_flags INTERFACE -Wall -Wextra -Wpedantic -Wshadow
+  -Wnon-virtual-dtor -Wno-deprecated-declarations)
+if(TOOLUSE_SANITIZE)
+  target_compile_options(tooluse_build_flags INTERFACE -fsanitize=address,undefined
+    -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  target_link_options(tooluse_build_flags INTERFACE -fsanitize=address,undefined)
+endif()
+include(CheckLinkerFlag)
+check_linker_flag(CXX -fuse-ld=lld TOOLUSE_HAVE_LLD)
+if(TOOLUSE_HAVE_LLD)
+  target_link_options(tooluse_build_flags INTERFACE -fuse-ld=lld)
+endif()
+target_compile_definitions(tooluse_build_flags INTERFACE
+  TOOLUSE_ASSETS_DIR="${TOOLUSE_ASSETS_DIR}" TOOLUSE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+if(TOOLUSE_BUILD_APPS)
+  add_subdirectory(apps)
+endif()
+if(TOOLUSE_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+if(TOOLUSE_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()
+if(TOOLUSE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+# ---------------------------------------------------------------------------------------------
+# Install: headers, the exported targets, the config with one find_dependency block a component.
+install(DIRECTORY include/tooluse DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS tooluse_tooluse tooluse_core tooluse_fit tooluse_perception tooluse_kinematics
+        tooluse_sim tooluse_io EXPORT tooluseTargets)
+set(tooluse_cmake_dir ${CMAKE_INSTALL_DATADIR}/cmake/tooluse)
+install(EXPORT tooluseTargets NAMESPACE tooluse:: DESTINATION ${tooluse_cmake_dir})
+configure_package_config_file(cmake/tooluseConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/tooluseConfig.cmake INSTALL_DESTINATION ${tooluse_cmake_dir})
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/tooluseConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion ARCH_INDEPENDENT)
+install(FILES ${PROJECT_BINARY_DIR}/tooluseConfig.cmake ${PROJECT_BINARY_DIR}/tooluseConfigVersion.cmake
+        cmake/tooluseDependencies.cmake DESTINATION ${tooluse_cmake_dir})

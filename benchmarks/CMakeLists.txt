@@ -1,0 +1,4 @@
+find_package(benchmark REQUIRED)
+add_executable(bench_superquadric_fit superquadric_fit.bench.cpp)
+target_link_libraries(bench_superquadric_fit PRIVATE tooluse::fit benchmark::benchmark tooluse_build_flags)
+target_include_directories(bench_superquadric_fit PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -1,0 +1,85 @@
+// Superquadric fitting: time against point count per model family, the Ceres-solver backend on
+// the same clouds, and the EMS recovery protocol per condition (success rate, median time).
+//   bench_superquadric_fit --benchmark_filter=Fit
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <vector>
+
+#include "fixtures.hpp"
+
+namespace sq = tooluse::superquadric;
+
+namespace {
+
+sq::ModelChoice choice_for(sq::ModelKind kind) {
+  switch (kind) {
+    case sq::ModelKind::superparaboloid: return sq::ModelChoice::superparaboloid;
+    case sq::ModelKind::tapered_superellipsoid: return sq::ModelChoice::tapered_superellipsoid;
+    case sq::ModelKind::bent_superellipsoid: return sq::ModelChoice::bent_superellipsoid;
+    case sq::ModelKind::superellipsoid: break;
+  }
+  return sq::ModelChoice::superellipsoid;
+}
+
+void fit_benchmark(benchmark::State& state, sq::ModelKind kind, sq::FitBackend backend) {
+  const sq::SuperquadricModel truth = tooluse::bench::part(kind);
+  const tooluse::Points3 cloud = tooluse::bench::cloud_of(truth, state.range(0));
+  sq::FitOptions options;
+  options.model = choice_for(kind);
+  options.backend = backend;
+  double error = 0.0;
+  for (auto _ : state) {
+    const sq::FitResult r = sq::fit(cloud, options);
+    benchmark::DoNotOptimize(r.model.scale.data());
+    error = sq::recovery_error(truth, r.model, 600);
+  }
+  state.counters["points"] = static_cast<double>(cloud.cols());
+  state.counters["error"] = error;
+}
+
+void BM_Fit_Superellipsoid(benchmark::State& s) { fit_benchmark(s, sq::ModelKind::superellipsoid, sq::FitBackend::native); }
+void BM_Fit_Superellipsoid_CeresSolver(benchmark::State& s) {
+  fit_benchmark(s, sq::ModelKind::superellipsoid, sq::FitBackend::ceres);
+}
+void BM_Fit_Superparaboloid(benchmark::State& s) { fit_benchmark(s, sq::ModelKind::superparaboloid, sq::FitBackend::native); }
+void BM_Fit_Tapered(benchmark::State& s) { fit_benchmark(s, sq::ModelKind::tapered_superellipsoid, sq::FitBackend::native); }
+void BM_Fit_Bent(benchmark::State& s) { fit_benchmark(s, sq::ModelKind::bent_superellipsoid, sq::FitBackend::native); }
+
+#define TOOLUSE_POINT_COUNTS ->Arg(100)->Arg(300)->Arg(1000)->Arg(3000)->Arg(10000)->Unit(benchmark::kMillisecond)
+BENCHMARK(BM_Fit_Superellipsoid) TOOLUSE_POINT_COUNTS;
+BENCHMARK(BM_Fit_Superellipsoid_CeresSolver) TOOLUSE_POINT_COUNTS;
+BENCHMARK(BM_Fit_Superparaboloid) TOOLUSE_POINT_COUNTS;
+BENCHMARK(BM_Fit_Tapered) TOOLUSE_POINT_COUNTS;
+BENCHMARK(BM_Fit_Bent) TOOLUSE_POINT_COUNTS;
+
+// The EMS protocol: each iteration fits `cases` fixed-seed shapes of one condition.
+void BM_Recovery(benchmark::State& state) {
+  const auto condition = static_cast<sq::RecoveryCondition>(state.range(0));
+  const int cases = static_cast<int>(state.range(1));
+  std::vector<sq::RecoveryCase> inputs;
+  for (int k = 0; k < cases; ++k) inputs.push_back(sq::make_recovery_case(condition, 1000 + static_cast<std::uint64_t>(k)));
+  int successes = 0;
+  std::vector<double> times;
+  double points = 0;
+  for (auto _ : state) {
+    successes = 0;
+    times.clear();
+    for (const auto& c : inputs) {
+      const sq::FitResult r = sq::fit(c.cloud);
+      times.push_back(r.time_ms);
+      successes += sq::recovery_error(c.truth, r.model) < 0.05;
+      points += static_cast<double>(c.cloud.cols());
+    }
+  }
+  std::sort(times.begin(), times.end());
+  state.SetLabel(std::string(sq::to_string(condition)));
+  state.counters["success_pct"] = 100.0 * successes / cases;
+  state.counters["median_fit_ms"] = times[times.size() / 2];
+  state.counters["mean_points"] = points / (static_cast<double>(cases) * static_cast<double>(state.iterations()));
+}
+BENCHMARK(BM_Recovery)->ArgsProduct({{0, 1, 2, 3, 4}, {100}})->Iterations(1)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

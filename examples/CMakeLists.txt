@@ -1,0 +1,2 @@
+add_executable(01_fit_superquadric 01_fit_superquadric.cpp)
+target_link_libraries(01_fit_superquadric PRIVATE tooluse::fit tooluse_build_flags)

@@ -1,0 +1,30 @@
+#pragma once
+// Point sets as 3xN matrices: contiguous, column per point, cheap to view with Eigen::Ref.
+#include <Eigen/Core>
+#include <vector>
+
+#include "tooluse/core/error.hpp"
+
+namespace tooluse {
+
+using Points3 = Eigen::Matrix3Xd;
+using Vector3 = Eigen::Vector3d;
+
+/// Copies a std::vector of points into a 3xN matrix.
+inline Points3 to_points(const std::vector<Vector3>& points) {
+  Points3 out(3, static_cast<Eigen::Index>(points.size()));
+  for (std::size_t i = 0; i < points.size(); ++i) out.col(static_cast<Eigen::Index>(i)) = points[i];
+  return out;
+}
+
+/// Throws tooluse::Error naming `what` when the cloud is empty or holds a NaN or infinity.
+inline void require_finite_points(const Eigen::Ref<const Points3>& points, const char* what) {
+  if (points.cols() == 0) throw Error(std::string(what) + " is empty");
+  for (Eigen::Index i = 0; i < points.cols(); ++i) {
+    if (!points.col(i).allFinite()) {
+      throw Error(std::string(what) + " has a non-finite coordinate at point " + std::to_string(i));
+    }
+  }
+}
+
+}  // namespace tooluse

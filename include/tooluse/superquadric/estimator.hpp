@@ -1,0 +1,185 @@
+#pragma once
+// Robust estimation of one superquadric from one start: expectation-maximisation over a
+// Gaussian-on-the-surface / uniform-outlier mixture (as in EMS), each M-step a few bounded
+// Levenberg-Marquardt iterations on the weighted radial residuals. Fixed-size normal equations;
+// the workspace is sized once per point count, so iterations do not allocate.
+//
+// A ShapeResidual has a static constexpr int kShapeParameters (K) and
+//   void evaluate(const double* shape, const Eigen::Ref<const Eigen::Matrix3Xd>& shape_points,
+//                 Eigen::VectorXd& residual, BatchJacobians<K>* jacobians /*or null*/);
+// (see residuals.hpp).
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "tooluse/geometry/points.hpp"
+#include "tooluse/superquadric/residuals.hpp"
+
+namespace tooluse::superquadric {
+
+/// A shape's parameters and pose during estimation. world_p = world_R_shape * shape_p + world_t_shape.
+template <int K>
+struct ShapeState {
+  Eigen::Matrix<double, K, 1> shape = Eigen::Matrix<double, K, 1>::Zero();
+  Eigen::Matrix3d world_R_shape = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d world_t_shape = Eigen::Vector3d::Zero();
+};
+
+struct EstimatorOptions {
+  int max_em_iterations = 40;
+  int lm_iterations_per_em = 2;
+  double initial_outlier_ratio = 0.1;
+  bool estimate_outlier_ratio = true;
+  double max_outlier_ratio = 0.7;
+  double relative_tolerance = 1e-6;  ///< stop when the log-likelihood changes less than this
+  double min_sigma = 1e-6;           ///< metres: floor of the inlier spread
+};
+
+struct EstimatorReport {
+  double negative_log_likelihood = std::numeric_limits<double>::infinity();
+  double sigma = 0.0;          ///< inlier spread (metres)
+  double outlier_ratio = 0.0;  ///< the mixture's outlier weight
+  double inlier_rms = 0.0;     ///< weighted RMS radial residual
+  int em_iterations = 0;
+  int lm_iterations = 0;
+};
+
+template <class ShapeResidual>
+class Estimator {
+ public:
+  static constexpr int K = ShapeResidual::kShapeParameters;
+  static constexpr int N = K + 6;
+  using ShapeVector = Eigen::Matrix<double, K, 1>;
+  using State = ShapeState<K>;
+
+  Estimator(ShapeResidual residual, ShapeVector lower, ShapeVector upper)
+      : residual_(std::move(residual)), lower_(lower), upper_(upper) {}
+
+  /// Runs EM from `state` (updated in place) on `points`; `outlier_density` is the uniform
+  /// density (1/m^3) of the outlier component. Returns the final mixture statistics.
+  EstimatorReport run(const Eigen::Ref<const Points3>& points, State& state, double outlier_density,
+                      const EstimatorOptions& options) {
+    const Eigen::Index n = points.cols();
+    weights_.resize(n);
+    state.shape = state.shape.cwiseMax(lower_).cwiseMin(upper_);
+    EstimatorReport report;
+    double outlier_ratio = options.initial_outlier_ratio;
+    // residuals_ always holds the residuals at `state`: each accepted LM step leaves them behind.
+    evaluate(points, state, residuals_, nullptr);
+    double sigma2 = std::max(residuals_.squaredNorm() / (3.0 * static_cast<double>(n)), square(options.min_sigma));
+    double previous_nll = std::numeric_limits<double>::infinity();
+    double lambda = 1e-3;
+    for (int em = 0; em < options.max_em_iterations; ++em) {
+      const double nll = expectation(sigma2, outlier_ratio, outlier_density);
+      report.em_iterations = em + 1;
+      if (std::abs(previous_nll - nll) <= options.relative_tolerance * std::max(1.0, std::abs(nll))) break;
+      previous_nll = nll;
+      const double total = weights_.sum();
+      if (!(total > 1e-9)) break;  // everything looks like an outlier: nothing to fit
+      if (options.estimate_outlier_ratio) {
+        outlier_ratio = std::clamp(1.0 - total / static_cast<double>(n), 1e-3, options.max_outlier_ratio);
+      }
+      for (int it = 0; it < options.lm_iterations_per_em; ++it) {
+        ++report.lm_iterations;
+        if (!levenberg_marquardt_step(points, state, lambda)) break;
+      }
+      sigma2 = std::max((weights_.array() * residuals_.array().square()).sum() / (3.0 * total),
+                        square(options.min_sigma));
+    }
+    report.negative_log_likelihood = expectation(sigma2, outlier_ratio, outlier_density);
+    report.sigma = std::sqrt(sigma2);
+    report.outlier_ratio = outlier_ratio;
+    const double total = weights_.sum();
+    report.inlier_rms =
+        total > 0.0 ? std::sqrt((weights_.array() * residuals_.array().square()).sum() / total) : 0.0;
+    return report;
+  }
+
+  /// Posterior inlier weights and residuals of the last run (one per point).
+  const Eigen::VectorXd& weights() const { return weights_; }
+  const Eigen::VectorXd& residuals() const { return residuals_; }
+
+ private:
+  static double square(double x) { return x * x; }
+
+  void evaluate(const Eigen::Ref<const Points3>& points, const State& state, Eigen::VectorXd& out,
+                BatchJacobians<K>* jacobians) {
+    shape_points_.noalias() = state.world_R_shape.transpose() * (points.colwise() - state.world_t_shape);
+    residual_.evaluate(state.shape.data(), shape_points_, out, jacobians);
+  }
+
+  // Fills weights_ from residuals_; returns the mixture's negative log-likelihood.
+  double expectation(double sigma2, double outlier_ratio, double outlier_density) {
+    const double log_norm = -1.5 * std::log(2.0 * std::numbers::pi * sigma2) + std::log(1.0 - outlier_ratio);
+    const double log_out = std::log(outlier_ratio * outlier_density);
+    log_in_ = log_norm - 0.5 / sigma2 * residuals_.array().square();
+    // log(exp(a) + exp(b)) = max + log(1 + exp(-|a - b|))
+    log_total_ = log_in_.max(log_out) + (1.0 + (-(log_in_ - log_out).abs()).exp()).log();
+    weights_ = (log_in_ - log_total_).exp().matrix();
+    return -log_total_.sum();
+  }
+
+  // One damped Gauss-Newton step with bounds by projection; returns false once it stalls.
+  bool levenberg_marquardt_step(const Eigen::Ref<const Points3>& points, State& state, double& lambda) {
+    evaluate(points, state, residuals_, &jacobians_);
+    const Eigen::Index n = points.cols();
+    // Rows of the full Jacobian, one column per point: shape, translation, rotation.
+    // shape_p = R^T (p - t): d/dt = -R^T; a right perturbation R Exp(d) gives d shape_p = shape_p x d.
+    full_.resize(N, n);
+    full_.template topRows<K>() = jacobians_.J_r_shape;
+    full_.template middleRows<3>(K).noalias() = -(state.world_R_shape * jacobians_.J_r_p);
+    const auto& Jp = jacobians_.J_r_p;
+    const auto& X = shape_points_;
+    full_.row(K + 3) = Jp.row(1).cwiseProduct(X.row(2)) - Jp.row(2).cwiseProduct(X.row(1));
+    full_.row(K + 4) = Jp.row(2).cwiseProduct(X.row(0)) - Jp.row(0).cwiseProduct(X.row(2));
+    full_.row(K + 5) = Jp.row(0).cwiseProduct(X.row(1)) - Jp.row(1).cwiseProduct(X.row(0));
+    weighted_.resize(N, n);
+    weighted_ = full_ * weights_.asDiagonal();
+    const Eigen::Matrix<double, N, N> jtj = weighted_ * full_.transpose();
+    const Eigen::Matrix<double, N, 1> jtr = weighted_ * residuals_;
+    const double cost = weights_.dot(residuals_.cwiseProduct(residuals_));
+    const Eigen::Matrix<double, N, 1> diagonal = jtj.diagonal().cwiseMax(1e-12);
+    for (int attempt = 0; attempt < 8; ++attempt) {
+      Eigen::Matrix<double, N, N> damped = jtj;
+      damped.diagonal() += lambda * diagonal;
+      const Eigen::Matrix<double, N, 1> step = -damped.ldlt().solve(jtr);
+      if (!step.allFinite()) {
+        lambda *= 10.0;
+        continue;
+      }
+      State candidate = state;
+      candidate.shape = (state.shape + step.template head<K>()).cwiseMax(lower_).cwiseMin(upper_);
+      candidate.world_t_shape += step.template segment<3>(K);
+      const Eigen::Vector3d rotation = step.template segment<3>(K + 3);
+      const double angle = rotation.norm();
+      if (angle > 1e-15) {
+        candidate.world_R_shape = state.world_R_shape * Eigen::AngleAxisd(angle, rotation / angle).toRotationMatrix();
+      }
+      evaluate(points, candidate, trial_, nullptr);
+      const double new_cost = weights_.dot(trial_.cwiseProduct(trial_));
+      if (new_cost < cost) {
+        const bool progress = (cost - new_cost) > 1e-10 * cost;
+        state = candidate;
+        residuals_.swap(trial_);
+        lambda = std::max(lambda * 0.3, 1e-9);
+        return progress;
+      }
+      lambda = std::min(lambda * 10.0, 1e9);
+    }
+    return false;
+  }
+
+  ShapeResidual residual_;
+  ShapeVector lower_, upper_;
+  BatchJacobians<K> jacobians_;
+  Points3 shape_points_;
+  Eigen::Matrix<double, N, Eigen::Dynamic> full_, weighted_;
+  Eigen::VectorXd residuals_, trial_, weights_;
+  Eigen::ArrayXd log_in_, log_total_;
+};
+
+}  // namespace tooluse::superquadric

@@ -1,0 +1,575 @@
+#pragma once
+// fit(cloud, options) -> FitResult: deterministic, robust recovery of one superquadric.
+//
+// Strategy (every step deterministic; the same cloud gives bit-identical output):
+//  1. checks: finite, enough points, not collinear or planar;
+//  2. a robust frame: coordinate-wise median, trimmed PCA;
+//  3. multi-start on a fixed subsample: each principal axis as the shape's z axis (and, for the
+//     open superparaboloid, both signs), each run through EM with an outlier component;
+//  4. similarity switches from the best start (e -> 2 - e with a 45 degree turn, EMS-style),
+//     kept when they raise the likelihood;
+//  5. deformed models (tapered, bent) start from the best superellipsoid;
+//  6. a final EM on up to `max_final_points`, model selection by BIC.
+// This is the only tooluse header that includes Ceres: for the Jet derivatives of the models
+// without an analytic residual, and for the Ceres-solver backend kept for comparison.
+#include <ceres/ceres.h>
+#include <ceres/jet.h>
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <numeric>
+#include <vector>
+
+#include "tooluse/core/error.hpp"
+#include "tooluse/core/random.hpp"
+#include "tooluse/geometry/pca.hpp"
+#include "tooluse/superquadric/estimator.hpp"
+#include "tooluse/superquadric/model.hpp"
+#include "tooluse/superquadric/residuals.hpp"
+
+namespace tooluse::superquadric {
+
+enum class ModelChoice {
+  automatic,  ///< every closed-form family, chosen by BIC
+  superellipsoid,
+  superparaboloid,
+  tapered_superellipsoid,
+  bent_superellipsoid,
+  closed_automatic,  ///< superellipsoid, tapered or bent (for tool parts)
+};
+
+enum class FitBackend { native, ceres };
+
+struct FitOptions {
+  ModelChoice model = ModelChoice::superellipsoid;
+  FitBackend backend = FitBackend::native;
+  int max_explore_points = 200;   ///< subsample for the starts and switches
+  int max_final_points = 1500;    ///< subsample for the final refinement
+  double exponent_min = 0.05;  ///< below the usual 0.1: the log-domain residual stays exact for box-like parts
+  double exponent_max = 2.0;
+  bool similarity_switching = true;
+  int switch_rounds = 1;          ///< rounds of similarity switches
+  std::uint64_t seed = 0;         ///< of the subsampling permutation
+  /// EM settings for the starts and switches (coarse) and for the final refinement.
+  EstimatorOptions explore_estimator{.max_em_iterations = 20, .relative_tolerance = 1e-4};
+  EstimatorOptions refine_estimator{.max_em_iterations = 30, .relative_tolerance = 1e-6};
+};
+
+enum class FitStatus { converged, iteration_limit };
+
+struct FitStatistics {
+  double rms_radial = 0.0;      ///< RMS radial distance over the inliers (metres)
+  double mean_abs_radial = 0.0; ///< over the inliers
+  double inlier_ratio = 0.0;    ///< points whose posterior inlier weight is above 0.5
+  double sigma = 0.0;           ///< the mixture's inlier spread
+  double bic = 0.0;             ///< 2 NLL + k ln n on the refinement subsample
+};
+
+struct FitResult {
+  SuperquadricModel model;
+  FitStatistics residuals;
+  int iterations = 0;  ///< Levenberg-Marquardt iterations over all starts
+  int starts = 0;      ///< estimator runs (starts + switches + refinements)
+  double time_ms = 0.0;
+  FitStatus status = FitStatus::converged;
+};
+
+namespace detail {
+
+/// Residual of the models without an analytic gradient, differentiated with ceres::Jet.
+template <class Model>
+struct JetShapeResidual {
+  static constexpr int kShapeParameters = Model::kShapeParameters;
+  using Jet = ceres::Jet<double, kShapeParameters + 3>;
+
+  void evaluate(const double* shape, const Eigen::Ref<const Eigen::Matrix3Xd>& points, Eigen::VectorXd& residual,
+                BatchJacobians<kShapeParameters>* jacobians) const {
+    const Eigen::Index n = points.cols();
+    residual.resize(n);
+    if (jacobians == nullptr) {
+      const auto typed = Model::make(shape);
+      for (Eigen::Index i = 0; i < n; ++i) residual(i) = typed.radial_distance(Eigen::Vector3d(points.col(i)));
+      return;
+    }
+    jacobians->J_r_shape.resize(kShapeParameters, n);
+    jacobians->J_r_p.resize(3, n);
+    std::array<Jet, kShapeParameters> jets;
+    for (int k = 0; k < kShapeParameters; ++k) jets[static_cast<std::size_t>(k)] = Jet(shape[k], k);
+    const auto typed = Model::make(jets.data());
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const Vec3<Jet> p(Jet(points(0, i), kShapeParameters), Jet(points(1, i), kShapeParameters + 1),
+                        Jet(points(2, i), kShapeParameters + 2));
+      const Jet r = typed.radial_distance(p);
+      residual(i) = r.a;
+      jacobians->J_r_shape.col(i) = r.v.template head<kShapeParameters>();
+      jacobians->J_r_p.col(i) = r.v.template tail<3>();
+    }
+  }
+};
+
+template <class Model>
+struct ResidualFor {
+  using type = JetShapeResidual<Model>;
+};
+template <>
+struct ResidualFor<SuperellipsoidModel> {
+  using type = SuperellipsoidAnalyticResidual;
+};
+
+/// A deterministic subsample of at most `count` columns (partial Fisher-Yates with a fixed seed).
+inline Points3 subsample(const Eigen::Ref<const Points3>& points, Eigen::Index count, std::uint64_t seed) {
+  if (points.cols() <= count) return points;
+  std::vector<Eigen::Index> order(static_cast<std::size_t>(points.cols()));
+  std::iota(order.begin(), order.end(), Eigen::Index{0});
+  Rng rng(seed ^ 0x9e3779b97f4a7c15ULL);
+  for (Eigen::Index i = 0; i < count; ++i) {
+    const auto j = static_cast<Eigen::Index>(i + static_cast<Eigen::Index>(rng.index(static_cast<std::uint64_t>(points.cols() - i))));
+    std::swap(order[static_cast<std::size_t>(i)], order[static_cast<std::size_t>(j)]);
+  }
+  std::sort(order.begin(), order.begin() + count);  // keep the input's order: same cloud, same result
+  Points3 out(3, count);
+  for (Eigen::Index i = 0; i < count; ++i) out.col(i) = points.col(order[static_cast<std::size_t>(i)]);
+  return out;
+}
+
+inline double median(std::vector<double> values) {
+  const auto mid = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
+  std::nth_element(values.begin(), mid, values.end());
+  return *mid;
+}
+
+inline double percentile(std::vector<double> values, double q) {
+  const auto k = static_cast<std::ptrdiff_t>(q * static_cast<double>(values.size() - 1));
+  std::nth_element(values.begin(), values.begin() + k, values.end());
+  return values[static_cast<std::size_t>(k)];
+}
+
+/// The frame every start is built from, robust to a minority of outliers.
+struct RobustFrame {
+  PrincipalAxes axes;
+  Eigen::Vector3d low, high;  ///< 5th / 95th percentiles of the projections on the axes
+  double extent = 0.0;        ///< largest 5-95 % range
+  double outlier_density = 0.0;
+};
+
+inline RobustFrame robust_frame(const Eigen::Ref<const Points3>& points) {
+  const Eigen::Index n = points.cols();
+  Eigen::Vector3d centre;
+  for (int d = 0; d < 3; ++d) {
+    std::vector<double> values(static_cast<std::size_t>(n));
+    for (Eigen::Index i = 0; i < n; ++i) values[static_cast<std::size_t>(i)] = points(d, i);
+    centre(d) = median(values);
+  }
+  std::vector<double> distance(static_cast<std::size_t>(n));
+  for (Eigen::Index i = 0; i < n; ++i) distance[static_cast<std::size_t>(i)] = (points.col(i) - centre).norm();
+  const double cut = 2.5 * median(distance);
+  std::vector<Eigen::Index> kept;
+  for (Eigen::Index i = 0; i < n; ++i)
+    if (distance[static_cast<std::size_t>(i)] <= cut) kept.push_back(i);
+  Points3 core(3, static_cast<Eigen::Index>(kept.size()));
+  for (std::size_t i = 0; i < kept.size(); ++i) core.col(static_cast<Eigen::Index>(i)) = points.col(kept[i]);
+  RobustFrame frame;
+  frame.axes = principal_axes(core);
+  for (int k = 0; k < 3; ++k) {
+    std::vector<double> projection(kept.size());
+    for (std::size_t i = 0; i < kept.size(); ++i)
+      projection[i] = frame.axes.axes.col(k).dot(core.col(static_cast<Eigen::Index>(i)) - frame.axes.centroid);
+    frame.low(k) = percentile(projection, 0.05);
+    frame.high(k) = percentile(projection, 0.95);
+  }
+  frame.extent = (frame.high - frame.low).maxCoeff();
+  // Outliers spread over the whole cloud's bounding box (at least the core's size in each axis).
+  const Eigen::Vector3d box =
+      (points.rowwise().maxCoeff() - points.rowwise().minCoeff()).cwiseMax(0.5 * frame.extent).cwiseMax(1e-9);
+  frame.outlier_density = 1.0 / box.prod();
+  return frame;
+}
+
+inline void check_input(const Eigen::Ref<const Points3>& points, int parameters) {
+  require_finite_points(points, "point cloud to fit");
+  if (points.cols() < parameters) {
+    throw Error("point cloud to fit has " + std::to_string(points.cols()) + " points, fewer than the model's " +
+                std::to_string(parameters) + " parameters");
+  }
+  const PrincipalAxes axes = principal_axes(points);
+  const double largest = axes.variances(0);
+  if (!(largest > 0.0)) throw Error("point cloud to fit is degenerate: all points coincide");
+  if (axes.variances(1) <= 1e-12 * largest) throw Error("point cloud to fit is degenerate: the points are collinear");
+  if (axes.variances(2) <= 1e-14 * largest) throw Error("point cloud to fit is degenerate: the points are coplanar");
+}
+
+inline Eigen::Matrix3d rotation_about(int axis, double angle) {
+  return Eigen::AngleAxisd(angle, Eigen::Vector3d::Unit(axis)).toRotationMatrix();
+}
+
+struct Candidate {
+  ShapeState<7> state;  // shape block padded to 7 (deformation parameters last)
+  EstimatorReport report;
+  ModelKind kind = ModelKind::superellipsoid;
+};
+
+template <class Model>
+class ModelFitter {
+ public:
+  static constexpr int K = Model::kShapeParameters;
+  using Residual = typename ResidualFor<Model>::type;
+  using State = ShapeState<K>;
+
+  ModelFitter(const RobustFrame& frame, const FitOptions& options) : frame_(frame), options_(options) {
+    Eigen::Matrix<double, K, 1> lower, upper;
+    const double smallest = std::max(1e-4 * frame.extent, 1e-6), largest = 3.0 * frame.extent;
+    lower.template head<5>() << smallest, smallest, smallest, options.exponent_min, options.exponent_min;
+    upper.template head<5>() << largest, largest, largest, options.exponent_max, options.exponent_max;
+    if constexpr (Model::kind == ModelKind::tapered_superellipsoid) {
+      lower.template tail<2>().setConstant(-0.95);
+      upper.template tail<2>().setConstant(0.95);
+    }
+    if constexpr (Model::kind == ModelKind::bent_superellipsoid) {
+      lower.template tail<2>() << -1.0 / frame.extent, -4.0 * std::numbers::pi;
+      upper.template tail<2>() << 1.0 / frame.extent, 4.0 * std::numbers::pi;
+    }
+    estimator_ = std::make_unique<Estimator<Residual>>(Residual{}, lower, upper);
+  }
+
+  Candidate run(const Eigen::Ref<const Points3>& points, const State& start, int& iterations, int& runs,
+                bool refine = false) {
+    State state = start;
+    const EstimatorReport report = estimator_->run(points, state, frame_.outlier_density,
+                                                   refine ? options_.refine_estimator : options_.explore_estimator);
+    iterations += report.lm_iterations;
+    ++runs;
+    Candidate c;
+    c.kind = Model::kind;
+    c.report = report;
+    c.state.shape.setZero();
+    c.state.shape.template head<K>() = state.shape;
+    c.state.world_R_shape = state.world_R_shape;
+    c.state.world_t_shape = state.world_t_shape;
+    return c;
+  }
+
+  static State from(const Candidate& c) {
+    State s;
+    s.shape = c.state.shape.template head<K>();
+    s.world_R_shape = c.state.world_R_shape;
+    s.world_t_shape = c.state.world_t_shape;
+    return s;
+  }
+
+  Estimator<Residual>& estimator() { return *estimator_; }
+
+ private:
+  const RobustFrame& frame_;
+  const FitOptions& options_;
+  std::unique_ptr<Estimator<Residual>> estimator_;
+};
+
+/// Starts for closed shapes: each principal axis as z, sphere-like exponents, PCA extents.
+inline std::vector<ShapeState<5>> closed_starts(const RobustFrame& frame) {
+  std::vector<ShapeState<5>> starts;
+  const Eigen::Vector3d half = 0.5 * (frame.high - frame.low).cwiseMax(1e-3 * frame.extent);
+  const Eigen::Vector3d mid = 0.5 * (frame.high + frame.low);
+  const Eigen::Vector3d centre = frame.axes.centroid + frame.axes.axes * mid;
+  for (int z = 0; z < 3; ++z) {
+    const int x = (z + 1) % 3, y = (z + 2) % 3;
+    ShapeState<5> s;
+    s.world_R_shape.col(0) = frame.axes.axes.col(x);
+    s.world_R_shape.col(1) = frame.axes.axes.col(y);
+    s.world_R_shape.col(2) = frame.axes.axes.col(z);
+    s.world_t_shape = centre;
+    s.shape << half(x), half(y), half(z), 1.0, 1.0;
+    starts.push_back(s);
+  }
+  return starts;
+}
+
+/// Starts for the open superparaboloid: each principal axis, both signs, as the opening axis.
+inline std::vector<ShapeState<5>> open_starts(const RobustFrame& frame) {
+  std::vector<ShapeState<5>> starts;
+  const Eigen::Vector3d half = 0.5 * (frame.high - frame.low).cwiseMax(1e-3 * frame.extent);
+  for (int z = 0; z < 3; ++z) {
+    for (const double sign : {1.0, -1.0}) {
+      const int x = (z + 1) % 3, y = (z + 2) % 3;
+      ShapeState<5> s;
+      s.world_R_shape.col(0) = frame.axes.axes.col(x);
+      s.world_R_shape.col(1) = sign * frame.axes.axes.col(y);
+      s.world_R_shape.col(2) = sign * frame.axes.axes.col(z);
+      Eigen::Vector3d apex_local = 0.5 * (frame.high + frame.low);
+      apex_local(z) = sign > 0 ? frame.low(z) : frame.high(z);
+      s.world_t_shape = frame.axes.centroid + frame.axes.axes * apex_local;
+      s.shape << half(x), half(y), 2.0 * half(z), 1.0, 1.0;
+      starts.push_back(s);
+    }
+  }
+  return starts;
+}
+
+/// Semi-axes from the extent of the (inlier-weighted) points along the state's axes: the vertex
+/// of a superellipse lies on its axis whatever the exponent, so this holds for boxes and diamonds.
+inline void scales_from_extent(ShapeState<5>& s, const Eigen::Ref<const Points3>& points, const Eigen::VectorXd& weights) {
+  for (int k = 0; k < 3; ++k) {
+    std::vector<double> extent;
+    extent.reserve(static_cast<std::size_t>(points.cols()));
+    for (Eigen::Index i = 0; i < points.cols(); ++i) {
+      if (weights(i) < 0.5) continue;
+      extent.push_back(std::abs(s.world_R_shape.col(k).dot(points.col(i) - s.world_t_shape)));
+    }
+    if (extent.size() >= 8) s.shape(k) = std::max(percentile(extent, 0.98), 1e-3 * s.shape.head<3>().maxCoeff());
+  }
+}
+
+/// EMS-style similarity candidates of a superellipsoid: e -> 2 - e with a 45 degree turn about the
+/// axis whose cross-section the exponent shapes (a box and a diamond look alike to a local
+/// method), with the semi-axes read off the inliers along the turned axes.
+inline std::vector<ShapeState<5>> similar_shapes(const ShapeState<5>& s, const Eigen::Ref<const Points3>& points,
+                                                 const Eigen::VectorXd& weights) {
+  std::vector<ShapeState<5>> out;
+  {  // cross-section in xy: e2 -> 2 - e2, turn about z
+    ShapeState<5> c = s;
+    c.shape(4) = 2.0 - s.shape(4);
+    c.world_R_shape = s.world_R_shape * rotation_about(2, std::numbers::pi / 4);
+    scales_from_extent(c, points, weights);
+    out.push_back(c);
+  }
+  for (int axis : {0, 1}) {  // profile: e1 -> 2 - e1, turn about x or y
+    ShapeState<5> c = s;
+    c.shape(3) = 2.0 - s.shape(3);
+    c.world_R_shape = s.world_R_shape * rotation_about(axis, std::numbers::pi / 4);
+    scales_from_extent(c, points, weights);
+    out.push_back(c);
+  }
+  return out;
+}
+
+inline SuperquadricModel to_model(const Candidate& c) {
+  SuperquadricModel m;
+  m.kind = c.kind;
+  m.scale = c.state.shape.head<3>();
+  m.e1 = c.state.shape(3);
+  m.e2 = c.state.shape(4);
+  if (c.kind == ModelKind::tapered_superellipsoid) {
+    m.taper_x = c.state.shape(5);
+    m.taper_y = c.state.shape(6);
+  } else if (c.kind == ModelKind::bent_superellipsoid) {
+    m.bend_curvature = c.state.shape(5);
+    m.bend_angle = std::remainder(c.state.shape(6), 2.0 * std::numbers::pi);
+  }
+  m.world_T_shape.linear() = c.state.world_R_shape;
+  m.world_T_shape.translation() = c.state.world_t_shape;
+  return m;
+}
+
+inline bool better(const Candidate& a, const Candidate& b) {
+  return a.report.negative_log_likelihood < b.report.negative_log_likelihood;
+}
+
+inline int parameter_count(ModelKind kind) {
+  return kind == ModelKind::tapered_superellipsoid || kind == ModelKind::bent_superellipsoid ? 13 : 11;
+}
+
+/// Ceres backend: bounded Levenberg-Marquardt with a Cauchy loss from the same starts.
+template <class Model>
+Candidate refine_with_ceres(const Eigen::Ref<const Points3>& points, const ShapeState<Model::kShapeParameters>& start,
+                            const RobustFrame& frame, const FitOptions& options, int& iterations) {
+  constexpr int K = Model::kShapeParameters;
+  double shape[K];
+  for (int k = 0; k < K; ++k) shape[k] = start.shape(k);
+  double pose[6];
+  for (int k = 0; k < 3; ++k) pose[k] = start.world_t_shape(k);
+  const Eigen::AngleAxisd aa(start.world_R_shape);
+  for (int k = 0; k < 3; ++k) pose[3 + k] = aa.angle() * aa.axis()(k);
+  ceres::Problem problem;
+  const double scale = 0.05 * frame.extent;
+  for (Eigen::Index i = 0; i < points.cols(); ++i) {
+    auto* cost = new ceres::AutoDiffCostFunction<RadialResidual<Model>, 1, K, 6>(
+        new RadialResidual<Model>{points.col(i)});
+    problem.AddResidualBlock(cost, new ceres::CauchyLoss(scale), shape, pose);
+  }
+  const double smallest = std::max(1e-4 * frame.extent, 1e-6), largest = 3.0 * frame.extent;
+  for (int k = 0; k < 3; ++k) {
+    problem.SetParameterLowerBound(shape, k, smallest);
+    problem.SetParameterUpperBound(shape, k, largest);
+  }
+  for (int k = 3; k < 5; ++k) {
+    problem.SetParameterLowerBound(shape, k, options.exponent_min);
+    problem.SetParameterUpperBound(shape, k, options.exponent_max);
+  }
+  ceres::Solver::Options solver;
+  solver.linear_solver_type = ceres::DENSE_QR;
+  solver.max_num_iterations = 100;
+  solver.num_threads = 1;
+  solver.logging_type = ceres::SILENT;
+  ceres::Solver::Summary summary;
+  ceres::Solve(solver, &problem, &summary);
+  iterations += static_cast<int>(summary.iterations.size());
+  Candidate c;
+  c.kind = Model::kind;
+  c.state.shape.setZero();
+  for (int k = 0; k < K; ++k) c.state.shape(k) = shape[k];
+  c.state.world_t_shape = Eigen::Vector3d(pose[0], pose[1], pose[2]);
+  const Eigen::Vector3d w(pose[3], pose[4], pose[5]);
+  c.state.world_R_shape = w.norm() > 0 ? Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix()
+                                       : Eigen::Matrix3d::Identity();
+  c.report.negative_log_likelihood = summary.final_cost;
+  return c;
+}
+
+}  // namespace detail
+
+/// Fits one superquadric to `cloud` (3 x N, metres). Throws tooluse::Error on empty, non-finite,
+/// too small or degenerate clouds.
+inline FitResult fit(const Eigen::Ref<const Points3>& cloud, const FitOptions& options = {}) {
+  using namespace detail;
+  const auto started = std::chrono::steady_clock::now();
+  const bool wants_deformed = options.model == ModelChoice::automatic || options.model == ModelChoice::closed_automatic ||
+                              options.model == ModelChoice::tapered_superellipsoid ||
+                              options.model == ModelChoice::bent_superellipsoid;
+  check_input(cloud, wants_deformed ? 13 : 11);
+  if (!(options.exponent_min > 0.0 && options.exponent_min < options.exponent_max && options.exponent_max <= 2.0)) {
+    throw Error("fit options: exponents must satisfy 0 < exponent_min < exponent_max <= 2");
+  }
+  if (options.max_explore_points < 20 || options.max_final_points < options.max_explore_points) {
+    throw Error("fit options: need max_explore_points >= 20 and max_final_points >= max_explore_points");
+  }
+  const RobustFrame frame = robust_frame(cloud);
+  const Points3 explore = subsample(cloud, options.max_explore_points, options.seed);
+  const Points3 refine = subsample(cloud, options.max_final_points, options.seed + 1);
+
+  FitResult result;
+  int iterations = 0, runs = 0;
+  std::vector<Candidate> finals;
+
+  const bool wants_closed = options.model != ModelChoice::superparaboloid;
+  const bool wants_open = options.model == ModelChoice::superparaboloid || options.model == ModelChoice::automatic;
+
+  if (options.backend == FitBackend::ceres) {
+    // The comparison path: Ceres from each closed start on the refinement set, best final cost.
+    if (options.model != ModelChoice::superellipsoid) throw Error("the Ceres backend fits superellipsoids only");
+    Candidate best;
+    best.report.negative_log_likelihood = std::numeric_limits<double>::infinity();
+    for (const auto& start : closed_starts(frame)) {
+      Candidate c = refine_with_ceres<SuperellipsoidModel>(refine, start, frame, options, iterations);
+      ++runs;
+      if (better(c, best)) best = c;
+    }
+    finals.push_back(best);
+  } else {
+    if (wants_closed) {
+      ModelFitter<SuperellipsoidModel> fitter(frame, options);
+      // Every start, then similarity switches from every result that is still improving.
+      struct Explored {
+        Candidate candidate;
+        Eigen::VectorXd weights;
+      };
+      std::vector<Explored> pool;
+      for (const auto& start : closed_starts(frame)) {
+        Candidate c = fitter.run(explore, start, iterations, runs);
+        pool.push_back({c, fitter.estimator().weights()});
+      }
+      Candidate best = pool.front().candidate;
+      for (const auto& e : pool)
+        if (better(e.candidate, best)) best = e.candidate;
+      for (int round = 0; options.similarity_switching && round < options.switch_rounds && !pool.empty(); ++round) {
+        std::vector<Explored> improved;
+        for (const auto& e : pool) {
+          const double margin = 1e-6 * std::abs(e.candidate.report.negative_log_likelihood);
+          for (const auto& similar : similar_shapes(ModelFitter<SuperellipsoidModel>::from(e.candidate), explore, e.weights)) {
+            Candidate c = fitter.run(explore, similar, iterations, runs);
+            if (c.report.negative_log_likelihood < e.candidate.report.negative_log_likelihood - margin) {
+              if (better(c, best)) best = c;
+              improved.push_back({c, fitter.estimator().weights()});
+            }
+          }
+        }
+        pool = std::move(improved);
+      }
+      const Candidate base = best;
+      if (options.model != ModelChoice::tapered_superellipsoid && options.model != ModelChoice::bent_superellipsoid) {
+        finals.push_back(fitter.run(refine, ModelFitter<SuperellipsoidModel>::from(base), iterations, runs, true));
+      }
+      const bool taper = options.model == ModelChoice::tapered_superellipsoid || options.model == ModelChoice::automatic ||
+                         options.model == ModelChoice::closed_automatic;
+      const bool bend = options.model == ModelChoice::bent_superellipsoid || options.model == ModelChoice::automatic ||
+                        options.model == ModelChoice::closed_automatic;
+      if (taper) {
+        ModelFitter<TaperedSuperellipsoidModel> tapered(frame, options);
+        ShapeState<7> s;
+        s.shape << base.state.shape.head<5>(), 0.0, 0.0;
+        s.world_R_shape = base.state.world_R_shape;
+        s.world_t_shape = base.state.world_t_shape;
+        finals.push_back(tapered.run(refine, s, iterations, runs, true));
+      }
+      if (bend) {
+        ModelFitter<BentSuperellipsoidModel> bent(frame, options);
+        Candidate best_bent;
+        for (int k = 0; k < 4; ++k) {
+          ShapeState<7> s;
+          s.shape << base.state.shape.head<5>(), 0.2 / frame.extent, k * std::numbers::pi / 2;
+          s.world_R_shape = base.state.world_R_shape;
+          s.world_t_shape = base.state.world_t_shape;
+          Candidate c = bent.run(explore, s, iterations, runs);
+          if (k == 0 || better(c, best_bent)) best_bent = c;
+        }
+        finals.push_back(bent.run(refine, ModelFitter<BentSuperellipsoidModel>::from(best_bent), iterations, runs, true));
+      }
+    }
+    if (wants_open) {
+      ModelFitter<SuperparaboloidModel> fitter(frame, options);
+      Candidate best;
+      bool first = true;
+      for (const auto& start : open_starts(frame)) {
+        Candidate c = fitter.run(explore, start, iterations, runs);
+        if (first || better(c, best)) best = c;
+        first = false;
+      }
+      finals.push_back(fitter.run(refine, ModelFitter<SuperparaboloidModel>::from(best), iterations, runs, true));
+    }
+  }
+
+  // Model selection: BIC on the refinement set (the same points for every candidate).
+  const double log_n = std::log(static_cast<double>(refine.cols()));
+  const Candidate* chosen = nullptr;
+  double chosen_bic = std::numeric_limits<double>::infinity();
+  for (const auto& c : finals) {
+    const double bic = 2.0 * c.report.negative_log_likelihood + parameter_count(c.kind) * log_n;
+    if (chosen == nullptr || bic < chosen_bic) {
+      chosen = &c;
+      chosen_bic = bic;
+    }
+  }
+  result.model = to_model(*chosen);
+  result.iterations = iterations;
+  result.starts = runs;
+  result.status = chosen->report.em_iterations >= options.refine_estimator.max_em_iterations ? FitStatus::iteration_limit
+                                                                                      : FitStatus::converged;
+
+  // Statistics over the whole cloud with the chosen model's mixture.
+  const double sigma = options.backend == FitBackend::native ? chosen->report.sigma : 0.0;
+  double sum2 = 0.0, sum_abs = 0.0;
+  Eigen::Index inliers = 0;
+  visit(result.model, [&](const auto& posed) {
+    for (Eigen::Index i = 0; i < cloud.cols(); ++i) {
+      const double r = posed.radial_distance(cloud.col(i));
+      // An inlier is within 3 sigma of the surface (or, for the Ceres path, within 5 % of the size).
+      const double gate = sigma > 0.0 ? 3.0 * sigma : 0.05 * frame.extent;
+      if (std::abs(r) <= gate) {
+        ++inliers;
+        sum2 += r * r;
+        sum_abs += std::abs(r);
+      }
+    }
+  });
+  result.residuals.inlier_ratio = static_cast<double>(inliers) / static_cast<double>(cloud.cols());
+  result.residuals.rms_radial = inliers > 0 ? std::sqrt(sum2 / static_cast<double>(inliers)) : 0.0;
+  result.residuals.mean_abs_radial = inliers > 0 ? sum_abs / static_cast<double>(inliers) : 0.0;
+  result.residuals.sigma = sigma;
+  result.residuals.bic = chosen_bic;
+  result.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count();
+  return result;
+}
+
+}  // namespace tooluse::superquadric

@@ -1,0 +1,112 @@
+#pragma once
+// The synthetic recovery protocol of EMS (Liu et al., CVPR 2022) as a generator with fixed seeds,
+// and its success measure, so that tests and benchmarks score fits the same way.
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cstdint>
+#include <numeric>
+#include <string_view>
+#include <vector>
+
+#include "tooluse/core/random.hpp"
+#include "tooluse/superquadric/model.hpp"
+#include "tooluse/superquadric/sampling.hpp"
+
+namespace tooluse::superquadric {
+
+enum class RecoveryCondition { complete, partial, partial_noise, partial_noise_outliers, complete_outliers };
+
+inline std::string_view to_string(RecoveryCondition c) {
+  switch (c) {
+    case RecoveryCondition::complete: return "complete";
+    case RecoveryCondition::partial: return "partial";
+    case RecoveryCondition::partial_noise: return "partial+noise";
+    case RecoveryCondition::partial_noise_outliers: return "partial+noise+outliers";
+    case RecoveryCondition::complete_outliers: return "complete+outliers";
+  }
+  return "unknown";
+}
+
+struct RecoveryCase {
+  SuperquadricModel truth;
+  Points3 cloud;
+};
+
+/// A uniformly random rotation (normalised Gaussian quaternion).
+inline Eigen::Matrix3d random_rotation(Rng& rng) {
+  Eigen::Quaterniond q(rng.normal(), rng.normal(), rng.normal(), rng.normal());
+  return q.normalized().toRotationMatrix();
+}
+
+/// One case of the protocol: e ~ U[0.004, 2.004], a ~ U[0.5, 2.5], random rotation,
+/// t ~ U[-0.1, 0.1]^3, surface sampled at arc length 0.2; partial = the 60 % of points nearest a
+/// random surface point; noise = U[-0.05 a1, 0.05 a1] per coordinate; outliers = N(t, 2 I), 40 %
+/// of the point count added.
+inline RecoveryCase make_recovery_case(RecoveryCondition condition, std::uint64_t seed) {
+  Rng rng(seed);
+  RecoveryCase out;
+  SuperquadricModel& m = out.truth;
+  m.kind = ModelKind::superellipsoid;
+  m.e1 = rng.uniform(0.004, 2.004);
+  m.e2 = rng.uniform(0.004, 2.004);
+  m.scale = Eigen::Vector3d(rng.uniform(0.5, 2.5), rng.uniform(0.5, 2.5), rng.uniform(0.5, 2.5));
+  m.world_T_shape.linear() = random_rotation(rng);
+  m.world_T_shape.translation() = Eigen::Vector3d(rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1));
+  const Superellipsoid<double> shape{m.scale, m.e1, m.e2};
+  Points3 points = m.world_T_shape * sample_surface(shape, 0.2);
+
+  const bool partial = condition == RecoveryCondition::partial || condition == RecoveryCondition::partial_noise ||
+                       condition == RecoveryCondition::partial_noise_outliers;
+  if (partial) {
+    const Eigen::Vector3d seed_point = points.col(static_cast<Eigen::Index>(rng.index(static_cast<std::uint64_t>(points.cols()))));
+    std::vector<Eigen::Index> order(static_cast<std::size_t>(points.cols()));
+    std::iota(order.begin(), order.end(), Eigen::Index{0});
+    const auto keep = static_cast<Eigen::Index>(0.6 * static_cast<double>(points.cols()));
+    std::stable_sort(order.begin(), order.end(), [&](Eigen::Index a, Eigen::Index b) {
+      return (points.col(a) - seed_point).squaredNorm() < (points.col(b) - seed_point).squaredNorm();
+    });
+    Points3 kept(3, keep);
+    for (Eigen::Index i = 0; i < keep; ++i) kept.col(i) = points.col(order[static_cast<std::size_t>(i)]);
+    points = kept;
+  }
+  if (condition == RecoveryCondition::partial_noise || condition == RecoveryCondition::partial_noise_outliers) {
+    const double amplitude = 0.05 * m.scale.x();
+    for (Eigen::Index i = 0; i < points.cols(); ++i)
+      for (int d = 0; d < 3; ++d) points(d, i) += rng.uniform(-amplitude, amplitude);
+  }
+  if (condition == RecoveryCondition::partial_noise_outliers || condition == RecoveryCondition::complete_outliers) {
+    const auto extra = static_cast<Eigen::Index>(0.4 * static_cast<double>(points.cols()));
+    Points3 with(3, points.cols() + extra);
+    with.leftCols(points.cols()) = points;
+    const Eigen::Vector3d t = m.world_T_shape.translation();
+    for (Eigen::Index i = 0; i < extra; ++i)
+      for (int d = 0; d < 3; ++d) with(d, points.cols() + i) = t(d) + std::sqrt(2.0) * rng.normal();
+    points = with;
+  }
+  out.cloud = points;
+  return out;
+}
+
+namespace detail {
+inline double mean_nearest_distance(const Points3& from, const Points3& to) {
+  double total = 0.0;
+  for (Eigen::Index i = 0; i < from.cols(); ++i) total += std::sqrt((to.colwise() - from.col(i)).colwise().squaredNorm().minCoeff());
+  return total / static_cast<double>(from.cols());
+}
+}  // namespace detail
+
+/// The protocol's error: symmetric mean nearest-neighbour distance between densely sampled
+/// surfaces, divided by the mean semi-axis of `truth`. Success is below 0.05.
+inline double recovery_error(const SuperquadricModel& truth, const SuperquadricModel& fitted, int samples = 1500) {
+  auto dense = [&](const SuperquadricModel& m) {
+    return visit(m, [&](const auto& posed) {
+      const double area_guess = 4.0 * std::numbers::pi * std::pow(m.scale.prod(), 2.0 / 3.0);
+      return sample_surface(posed, std::sqrt(area_guess / samples));
+    });
+  };
+  const Points3 a = dense(truth), b = dense(fitted);
+  const double symmetric = 0.5 * (detail::mean_nearest_distance(a, b) + detail::mean_nearest_distance(b, a));
+  return symmetric / truth.scale.mean();
+}
+
+}  // namespace tooluse::superquadric

@@ -1,0 +1,79 @@
+#!/usr/bin/env bash
+# tooluse setup: installs the Debian packages the project needs (only the missing ones), then
+# configures, builds and runs either the demo or the test suite.
+#
+#   scripts/setup.sh demo [--out DIR]   build in Release and run the bundled demo
+#   scripts/setup.sh test [--no-sanitize] build, run ctest, then the ASan+UBSan stage
+#   scripts/setup.sh deps               only install the packages
+#
+# Environment: TOOLUSE_BUILD_DIR (default build/), TOOLUSE_ASSETS_DIR (default ../shared/assets),
+# TOOLUSE_JOBS (default 2).
+set -euo pipefail
+
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+build="${TOOLUSE_BUILD_DIR:-$root/build}"
+jobs="${TOOLUSE_JOBS:-2}"
+
+packages=(
+  build-essential cmake pkg-config lld
+  libeigen3-dev libceres-dev liburdfdom-dev liburdfdom-headers-dev
+  libpcl-dev libbullet-dev libbullet-extras-dev
+  catch2 libbenchmark-dev libcli11-dev nlohmann-json3-dev liborocos-kdl-dev
+)
+
+install_deps() {
+  local missing=()
+  for p in "${packages[@]}"; do
+    if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "ok installed"; then
+      missing+=("$p")
+    fi
+  done
+  [ ${#missing[@]} -eq 0 ] && return 0
+  echo "tooluse: installing ${#missing[@]} missing Debian packages: ${missing[*]}"
+  local sudo=""
+  if [ "$(id -u)" -ne 0 ]; then sudo="sudo"; fi
+  export DEBIAN_FRONTEND=noninteractive
+  $sudo apt-get update -qq
+  $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+}
+
+configure() {  # configure DIR BUILD_TYPE [extra cmake args...]
+  local dir="$1" type="$2"; shift 2
+  cmake -S "$root" -B "$dir" -DCMAKE_BUILD_TYPE="$type" \
+    ${TOOLUSE_ASSETS_DIR:+-DTOOLUSE_ASSETS_DIR="$TOOLUSE_ASSETS_DIR"} "$@" >/dev/null
+}
+
+run_tests() {  # run_tests DIR LABEL
+  local dir="$1" label="$2"
+  echo "tooluse: [$label] running the test suite"
+  (cd "$dir" && ctest -j"$jobs" --output-on-failure --timeout 900)
+}
+
+cmd="${1:-demo}"; shift || true
+case "$cmd" in
+  deps)
+    install_deps ;;
+  demo)
+    install_deps
+    configure "$build" Release -DTOOLUSE_BUILD_TESTS=OFF
+    cmake --build "$build" -j"$jobs" --target tooluse_demo
+    "$build/apps/tooluse_demo" "$@" ;;
+  test)
+    sanitize=1
+    for a in "$@"; do [ "$a" = "--no-sanitize" ] && sanitize=0; done
+    install_deps
+    start=$(date +%s)
+    configure "$build" Release -DTOOLUSE_BUILD_TESTS=ON
+    cmake --build "$build" -j"$jobs"
+    run_tests "$build" "release"
+    if [ "$sanitize" -eq 1 ]; then
+      configure "$build-asan" Debug -DTOOLUSE_BUILD_TESTS=ON -DTOOLUSE_SANITIZE=ON \
+        -DTOOLUSE_BUILD_BENCHMARKS=OFF -DTOOLUSE_BUILD_EXAMPLES=OFF
+      cmake --build "$build-asan" -j"$jobs"
+      ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
+        run_tests "$build-asan" "asan+ubsan"
+    fi
+    echo "tooluse: build and tests took $(( $(date +%s) - start )) s" ;;
+  *)
+    echo "usage: scripts/setup.sh demo|test|deps [options]" >&2; exit 2 ;;
+esac

@@ -1,0 +1,59 @@
+find_package(Catch2 2 REQUIRED)
+include(Catch)
+
+# tooluse_add_test(NAME name SOURCES ... LINK ... [ASSETS])
+# One Catch2 binary; its cases are registered with ctest one by one. ASSETS: registered only when
+# TOOLUSE_ASSETS_DIR exists.
+function(tooluse_add_test)
+  cmake_parse_arguments(ARG "ASSETS" "NAME" "SOURCES;LINK" ${ARGN})
+  if(ARG_ASSETS AND NOT EXISTS "${TOOLUSE_ASSETS_DIR}")
+    message(STATUS "tooluse: ${ARG_NAME} not registered: no assets at ${TOOLUSE_ASSETS_DIR}")
+    return()
+  endif()
+  add_executable(${ARG_NAME} ${ARG_SOURCES})
+  target_link_libraries(${ARG_NAME} PRIVATE ${ARG_LINK} Catch2::Catch2WithMain tooluse_build_flags)
+  target_include_directories(${ARG_NAME} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  catch_discover_tests(${ARG_NAME} TEST_PREFIX "${ARG_NAME}:" PROPERTIES TIMEOUT 900)
+endfunction()
+
+tooluse_add_test(NAME test_core SOURCES core/math.test.cpp core/random.test.cpp geometry/pca.test.cpp
+                 geometry/mesh.test.cpp LINK tooluse::core Ceres::ceres)
+tooluse_add_test(NAME test_superquadric_shapes SOURCES superquadric/shapes.test.cpp superquadric/sampling.test.cpp
+                 superquadric/residuals.test.cpp LINK tooluse::fit)
+tooluse_add_test(NAME test_superquadric_fit SOURCES superquadric/fit.test.cpp LINK tooluse::fit)
+tooluse_add_test(NAME test_superquadric_recovery SOURCES superquadric/recovery.test.cpp LINK tooluse::fit)
+tooluse_add_test(NAME test_io SOURCES io/picture.test.cpp io/fit_json.test.cpp LINK tooluse::io tooluse::fit)
+tooluse_add_test(NAME test_perception_io SOURCES perception/cloud_io.test.cpp LINK tooluse::perception)
+
+# The command-line program, run as a user runs it.
+if(TARGET tooluse_cli)
+  tooluse_add_test(NAME test_cli SOURCES apps/cli.test.cpp LINK tooluse::fit tooluse::io)
+  target_compile_definitions(test_cli PRIVATE TOOLUSE_CLI="$<TARGET_FILE:tooluse_cli>")
+  add_dependencies(test_cli tooluse_cli)
+endif()
+
+# Every public header compiles on its own: one generated translation unit per header.
+file(GLOB_RECURSE tooluse_public_headers RELATIVE "${PROJECT_SOURCE_DIR}/include"
+     CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/include/tooluse/*.hpp")
+set(header_sources "")
+foreach(header IN LISTS tooluse_public_headers)
+  string(MAKE_C_IDENTIFIER "${header}" id)
+  set(tu "${CMAKE_CURRENT_BINARY_DIR}/headers/${id}.cpp")
+  file(CONFIGURE OUTPUT "${tu}" CONTENT "#include <${header}>\n#include <${header}>  // and twice: include guards\n")
+  list(APPEND header_sources "${tu}")
+endforeach()
+add_library(tooluse_header_check OBJECT ${header_sources})
+target_link_libraries(tooluse_header_check PRIVATE tooluse::tooluse tooluse_build_flags)
+list(LENGTH tooluse_public_headers header_count)
+add_test(NAME headers_compile_alone
+         COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target tooluse_header_check)
+set_tests_properties(headers_compile_alone PROPERTIES LABELS "build" TIMEOUT 900)
+message(STATUS "tooluse: header check covers ${header_count} public headers")
+
+# The installed package works for a consumer: install into a staging prefix, then configure,
+# build and run tests/consumer against it.
+add_test(NAME consumer_find_package
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer -DCXX=${CMAKE_CXX_COMPILER}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
+set_tests_properties(consumer_find_package PROPERTIES LABELS "install" TIMEOUT 900)

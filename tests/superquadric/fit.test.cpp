@@ -1,0 +1,146 @@
+#include "tooluse/superquadric/fit.hpp"
+
+#include <catch2/catch.hpp>
+#include <limits>
+
+#include "tooluse/superquadric/sampling.hpp"
+#include "tooluse/superquadric/synthetic.hpp"
+
+namespace sq = tooluse::superquadric;
+using Eigen::Vector3d;
+
+namespace {
+sq::SuperquadricModel box_model() {
+  sq::SuperquadricModel m;
+  m.scale = Vector3d(0.05, 0.03, 0.015);
+  m.e1 = 0.4;
+  m.e2 = 0.7;
+  m.world_T_shape = Eigen::Translation3d(0.3, -0.1, 0.7) * Eigen::AngleAxisd(0.9, Vector3d(1, 1, 0).normalized());
+  return m;
+}
+tooluse::Points3 sample(const sq::SuperquadricModel& m, double arc) {
+  return sq::visit(m, [&](const auto& posed) { return sq::sample_surface(posed, arc); });
+}
+}  // namespace
+
+TEST_CASE("fit recovers a clean box-like part", "[superquadric][fit]") {
+  const auto truth = box_model();
+  const sq::FitResult result = sq::fit(sample(truth, 0.003));
+  CHECK(result.model.kind == sq::ModelKind::superellipsoid);
+  CHECK(sq::recovery_error(truth, result.model) < 0.01);
+  CHECK(result.residuals.rms_radial < 1e-4);
+  CHECK(result.residuals.inlier_ratio > 0.95);
+  CHECK(result.iterations > 0);
+  CHECK(result.time_ms > 0.0);
+}
+
+TEST_CASE("fit is deterministic to the bit", "[superquadric][fit]") {
+  const auto c = sq::make_recovery_case(sq::RecoveryCondition::partial_noise_outliers, 77);
+  const sq::FitResult a = sq::fit(c.cloud), b = sq::fit(c.cloud);
+  CHECK(a.model.scale == b.model.scale);
+  CHECK(a.model.e1 == b.model.e1);
+  CHECK(a.model.e2 == b.model.e2);
+  CHECK(a.model.world_T_shape.matrix() == b.model.world_T_shape.matrix());
+  CHECK(a.iterations == b.iterations);
+}
+
+TEST_CASE("the fit of a moved cloud is the moved fit", "[superquadric][fit]") {
+  for (std::uint64_t seed : {3u, 8u, 13u}) {
+    const auto c = sq::make_recovery_case(sq::RecoveryCondition::partial_noise, seed);
+    const sq::FitResult original = sq::fit(c.cloud);
+    const Eigen::Isometry3d motion =
+        Eigen::Translation3d(5.0, -3.0, 2.0) * Eigen::AngleAxisd(2.2, Vector3d(0.2, -1.0, 0.4).normalized());
+    const sq::FitResult moved = sq::fit(motion * c.cloud);
+    sq::SuperquadricModel expected = original.model;
+    expected.world_T_shape = motion * original.model.world_T_shape;
+    CHECK(sq::recovery_error(expected, moved.model) < 0.01);
+  }
+}
+
+TEST_CASE("fit is unit-free: a cloud in millimetres gives the same shape in millimetres", "[superquadric][fit]") {
+  const auto truth = box_model();
+  const tooluse::Points3 metres = sample(truth, 0.003);
+  const sq::FitResult m = sq::fit(metres), mm = sq::fit(1000.0 * metres);
+  CHECK((mm.model.scale - 1000.0 * m.model.scale).norm() < 1e-3 * mm.model.scale.norm());
+}
+
+TEST_CASE("thin parts (a knife blade) are recovered", "[superquadric][fit]") {
+  sq::SuperquadricModel blade;
+  blade.scale = Vector3d(0.1, 0.015, 0.0015);
+  blade.e1 = 0.1;
+  blade.e2 = 0.3;
+  const sq::FitResult result = sq::fit(sample(blade, 0.002));
+  CHECK(result.model.scale.maxCoeff() == Approx(0.1).epsilon(0.05));
+  CHECK(result.model.scale.minCoeff() == Approx(0.0015).epsilon(0.3));
+  CHECK(sq::recovery_error(blade, result.model) < 0.05);
+}
+
+TEST_CASE("model selection picks the family the cloud came from", "[superquadric][fit]") {
+  sq::FitOptions automatic;
+  automatic.model = sq::ModelChoice::automatic;
+  SECTION("superparaboloid (a bowl)") {
+    sq::SuperquadricModel bowl;
+    bowl.kind = sq::ModelKind::superparaboloid;
+    bowl.scale = Vector3d(0.08, 0.07, 0.06);
+    bowl.e1 = 0.7;
+    bowl.e2 = 1.0;
+    bowl.world_T_shape = Eigen::Translation3d(0.1, 0.2, 0.3) * Eigen::AngleAxisd(0.4, Vector3d::UnitX());
+    const sq::FitResult r = sq::fit(sample(bowl, 0.003), automatic);
+    CHECK(r.model.kind == sq::ModelKind::superparaboloid);
+    CHECK(sq::recovery_error(bowl, r.model) < 0.03);
+  }
+  SECTION("tapered superellipsoid") {
+    sq::SuperquadricModel tapered = box_model();
+    tapered.kind = sq::ModelKind::tapered_superellipsoid;
+    tapered.taper_x = 0.6;
+    tapered.taper_y = 0.4;
+    const sq::FitResult r = sq::fit(sample(tapered, 0.002), automatic);
+    CHECK(r.model.kind == sq::ModelKind::tapered_superellipsoid);
+    CHECK(sq::recovery_error(tapered, r.model) < 0.03);
+  }
+  SECTION("bent superellipsoid") {
+    sq::SuperquadricModel bent;
+    bent.kind = sq::ModelKind::bent_superellipsoid;
+    bent.scale = Vector3d(0.015, 0.01, 0.1);
+    bent.e1 = 0.5;
+    bent.e2 = 0.8;
+    bent.bend_curvature = 6.0;
+    bent.bend_angle = 0.5;
+    const sq::FitResult r = sq::fit(sample(bent, 0.002), automatic);
+    CHECK(r.model.kind == sq::ModelKind::bent_superellipsoid);
+    CHECK(sq::recovery_error(bent, r.model) < 0.05);
+  }
+  SECTION("a plain superellipsoid is not over-fitted") {
+    const sq::FitResult r = sq::fit(sample(box_model(), 0.003), automatic);
+    CHECK(r.model.kind == sq::ModelKind::superellipsoid);
+  }
+}
+
+TEST_CASE("the Ceres backend reaches the same shape on a clean cloud", "[superquadric][fit][ceres]") {
+  const auto truth = box_model();
+  sq::FitOptions options;
+  options.backend = sq::FitBackend::ceres;
+  const sq::FitResult r = sq::fit(sample(truth, 0.004), options);
+  CHECK(sq::recovery_error(truth, r.model) < 0.02);
+}
+
+TEST_CASE("bad clouds get errors that name the problem", "[superquadric][fit][errors]") {
+  CHECK_THROWS_WITH(sq::fit(tooluse::Points3(3, 0)), Catch::Contains("empty"));
+  tooluse::Points3 nan = sample(box_model(), 0.01);
+  nan(2, 5) = std::numeric_limits<double>::quiet_NaN();
+  CHECK_THROWS_WITH(sq::fit(nan), Catch::Contains("non-finite"));
+  CHECK_THROWS_WITH(sq::fit(tooluse::Points3::Random(3, 8)), Catch::Contains("fewer than"));
+  tooluse::Points3 line(3, 50), plane(3, 50), same(3, 50);
+  for (int i = 0; i < 50; ++i) {
+    line.col(i) = Vector3d(1, 2, 3) * i;
+    plane.col(i) = Vector3d(i % 7, i / 7, 0.0);
+    same.col(i) = Vector3d(1, 1, 1);
+  }
+  CHECK_THROWS_WITH(sq::fit(line), Catch::Contains("collinear"));
+  CHECK_THROWS_WITH(sq::fit(plane), Catch::Contains("coplanar"));
+  CHECK_THROWS_WITH(sq::fit(same), Catch::Contains("coincide"));
+  sq::FitOptions bad;
+  bad.exponent_min = 1.5;
+  bad.exponent_max = 1.0;
+  CHECK_THROWS_WITH(sq::fit(sample(box_model(), 0.01), bad), Catch::Contains("exponent"));
+}
