@@ -32,7 +32,7 @@ TEST_CASE("sampled points lie on the surface", "[superquadric][sampling]") {
   }
   const sq::Superparaboloid<double> bowl{Vector3d(0.1, 0.08, 0.05), 0.7, 1.0};
   const tooluse::Points3 b = sq::sample_surface(bowl, 0.005);
-  for (Eigen::Index i = 0; i < b.cols(); ++i) REQUIRE(std::abs(bowl.level(b.col(i))) < 1e-9);
+  for (Eigen::Index i = 0; i < b.cols(); ++i) REQUIRE(std::abs(bowl.level(b.col(i))) < 1e-6 * bowl.scale.z());  // chords of a 4096-point trace
   CHECK(b.row(2).maxCoeff() == Approx(0.05));
 }
 

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -47,12 +48,20 @@ inline Points3 load_xyz(const std::string& path) {
     if (hash != std::string::npos) line.resize(hash);
     std::replace(line.begin(), line.end(), ',', ' ');
     std::istringstream fields(line);
-    double x, y, z;
-    if (!(fields >> x)) continue;  // blank line
-    if (!(fields >> y >> z)) {
+    std::vector<double> values;
+    for (std::string token; fields >> token;) {
+      char* end = nullptr;
+      const double v = std::strtod(token.c_str(), &end);  // reads nan and inf too, so they can be reported
+      if (end == token.c_str() || *end != '\0') {
+        throw Error("point cloud '" + path + "' line " + std::to_string(number) + ": '" + token + "' is not a number");
+      }
+      values.push_back(v);
+    }
+    if (values.empty()) continue;  // blank or comment line
+    if (values.size() < 3) {
       throw Error("point cloud '" + path + "' line " + std::to_string(number) + ": expected three numbers 'x y z'");
     }
-    points.emplace_back(x, y, z);
+    points.emplace_back(values[0], values[1], values[2]);  // further columns (normals, colour) are ignored
   }
   return to_points(points);
 }

@@ -34,9 +34,12 @@ struct EstimatorOptions {
   int lm_iterations_per_em = 2;
   double initial_outlier_ratio = 0.1;
   bool estimate_outlier_ratio = true;
-  double max_outlier_ratio = 0.7;
-  double relative_tolerance = 1e-6;  ///< stop when the log-likelihood changes less than this
-  double min_sigma = 1e-6;           ///< metres: floor of the inlier spread
+  double max_outlier_ratio = 0.5;  ///< the surface explains at least half of the points
+  double tolerance = 1e-6;  ///< stop when the log-likelihood per point changes less than this
+  double min_sigma = 1e-9;  ///< floor of the inlier spread, in the cloud's units (fit() scales it)
+  /// Semi-axes may not exceed this multiple of the inliers' extent along them: without it a large
+  /// shape whose surface merely passes through a thin plate or a bent rod explains the points too.
+  double max_scale_over_extent = 2.0;
 };
 
 struct EstimatorReport {
@@ -57,7 +60,7 @@ class Estimator {
   using State = ShapeState<K>;
 
   Estimator(ShapeResidual residual, ShapeVector lower, ShapeVector upper)
-      : residual_(std::move(residual)), lower_(lower), upper_(upper) {}
+      : residual_(std::move(residual)), lower_(lower), upper_(upper), bound_(upper) {}
 
   /// Runs EM from `state` (updated in place) on `points`; `outlier_density` is the uniform
   /// density (1/m^3) of the outlier component. Returns the final mixture statistics.
@@ -65,7 +68,8 @@ class Estimator {
                       const EstimatorOptions& options) {
     const Eigen::Index n = points.cols();
     weights_.resize(n);
-    state.shape = state.shape.cwiseMax(lower_).cwiseMin(upper_);
+    bound_ = upper_;
+    state.shape = state.shape.cwiseMax(lower_).cwiseMin(bound_);
     EstimatorReport report;
     double outlier_ratio = options.initial_outlier_ratio;
     // residuals_ always holds the residuals at `state`: each accepted LM step leaves them behind.
@@ -76,13 +80,15 @@ class Estimator {
     for (int em = 0; em < options.max_em_iterations; ++em) {
       const double nll = expectation(sigma2, outlier_ratio, outlier_density);
       report.em_iterations = em + 1;
-      if (std::abs(previous_nll - nll) <= options.relative_tolerance * std::max(1.0, std::abs(nll))) break;
+      // Absolute change per point: units only shift the likelihood by a constant.
+      if (std::abs(previous_nll - nll) <= options.tolerance * static_cast<double>(n)) break;
       previous_nll = nll;
       const double total = weights_.sum();
       if (!(total > 1e-9)) break;  // everything looks like an outlier: nothing to fit
       if (options.estimate_outlier_ratio) {
         outlier_ratio = std::clamp(1.0 - total / static_cast<double>(n), 1e-3, options.max_outlier_ratio);
       }
+      bound_scales_by_extent(points, state, options.max_scale_over_extent);
       for (int it = 0; it < options.lm_iterations_per_em; ++it) {
         ++report.lm_iterations;
         if (!levenberg_marquardt_step(points, state, lambda)) break;
@@ -110,6 +116,18 @@ class Estimator {
                 BatchJacobians<K>* jacobians) {
     shape_points_.noalias() = state.world_R_shape.transpose() * (points.colwise() - state.world_t_shape);
     residual_.evaluate(state.shape.data(), shape_points_, out, jacobians);
+  }
+
+  // Tightens the upper bounds of the semi-axes (the first three shape parameters of every model)
+  // to `factor` times the extent of the likely inliers along the shape's axes.
+  void bound_scales_by_extent(const Eigen::Ref<const Points3>& points, State& state, double factor) {
+    if (!(factor > 0.0)) return;
+    shape_points_.noalias() = state.world_R_shape.transpose() * (points.colwise() - state.world_t_shape);
+    Eigen::Vector3d extent = Eigen::Vector3d::Zero();
+    for (Eigen::Index i = 0; i < points.cols(); ++i)
+      if (weights_(i) > 0.5) extent = extent.cwiseMax(shape_points_.col(i).cwiseAbs());
+    bound_.template head<3>() = (factor * extent).cwiseMax(lower_.template head<3>()).cwiseMin(upper_.template head<3>());
+    state.shape.template head<3>() = state.shape.template head<3>().cwiseMin(bound_.template head<3>());
   }
 
   // Fills weights_ from residuals_; returns the mixture's negative log-likelihood.
@@ -152,7 +170,7 @@ class Estimator {
         continue;
       }
       State candidate = state;
-      candidate.shape = (state.shape + step.template head<K>()).cwiseMax(lower_).cwiseMin(upper_);
+      candidate.shape = (state.shape + step.template head<K>()).cwiseMax(lower_).cwiseMin(bound_);
       candidate.world_t_shape += step.template segment<3>(K);
       const Eigen::Vector3d rotation = step.template segment<3>(K + 3);
       const double angle = rotation.norm();
@@ -174,7 +192,7 @@ class Estimator {
   }
 
   ShapeResidual residual_;
-  ShapeVector lower_, upper_;
+  ShapeVector lower_, upper_, bound_;  // bound_: upper_ tightened by the inliers' extent
   BatchJacobians<K> jacobians_;
   Points3 shape_points_;
   Eigen::Matrix<double, N, Eigen::Dynamic> full_, weighted_;

@@ -55,8 +55,9 @@ struct FitOptions {
   int switch_rounds = 1;          ///< rounds of similarity switches
   std::uint64_t seed = 0;         ///< of the subsampling permutation
   /// EM settings for the starts and switches (coarse) and for the final refinement.
-  EstimatorOptions explore_estimator{.max_em_iterations = 20, .relative_tolerance = 1e-4};
-  EstimatorOptions refine_estimator{.max_em_iterations = 30, .relative_tolerance = 1e-6};
+  EstimatorOptions explore_estimator{.max_em_iterations = 20, .tolerance = 1e-3};
+  EstimatorOptions refine_estimator{.max_em_iterations = 30, .tolerance = 1e-5};
+  double min_sigma_over_extent = 1e-6;  ///< floor of the inlier spread relative to the cloud's size
 };
 
 enum class FitStatus { converged, iteration_limit };
@@ -158,11 +159,21 @@ struct RobustFrame {
 
 inline RobustFrame robust_frame(const Eigen::Ref<const Points3>& points) {
   const Eigen::Index n = points.cols();
-  Eigen::Vector3d centre;
-  for (int d = 0; d < 3; ++d) {
-    std::vector<double> values(static_cast<std::size_t>(n));
-    for (Eigen::Index i = 0; i < n; ++i) values[static_cast<std::size_t>(i)] = points(d, i);
-    centre(d) = median(values);
+  // Geometric median (Weiszfeld): robust like the coordinate-wise median, and unlike it,
+  // moves with the cloud under rotations.
+  Eigen::Vector3d centre = points.rowwise().mean();
+  for (int it = 0; it < 50; ++it) {
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    double weight = 0.0;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const double w = 1.0 / std::max((points.col(i) - centre).norm(), 1e-12);
+      sum += w * points.col(i);
+      weight += w;
+    }
+    const Eigen::Vector3d next = sum / weight;
+    const bool done = (next - centre).norm() <= 1e-9 * (points.col(0) - centre).norm();
+    centre = next;
+    if (done) break;
   }
   std::vector<double> distance(static_cast<std::size_t>(n));
   for (Eigen::Index i = 0; i < n; ++i) distance[static_cast<std::size_t>(i)] = (points.col(i) - centre).norm();
@@ -182,10 +193,11 @@ inline RobustFrame robust_frame(const Eigen::Ref<const Points3>& points) {
     frame.high(k) = percentile(projection, 0.95);
   }
   frame.extent = (frame.high - frame.low).maxCoeff();
-  // Outliers spread over the whole cloud's bounding box (at least the core's size in each axis).
+  // Outliers spread uniformly over the cloud's bounding box grown to twice its size (at least the
+  // core's size in each axis): on a clean cloud, declaring surface points outliers must not pay.
   const Eigen::Vector3d box =
       (points.rowwise().maxCoeff() - points.rowwise().minCoeff()).cwiseMax(0.5 * frame.extent).cwiseMax(1e-9);
-  frame.outlier_density = 1.0 / box.prod();
+  frame.outlier_density = 1.0 / (2.0 * box).prod();
   return frame;
 }
 
@@ -238,8 +250,9 @@ class ModelFitter {
   Candidate run(const Eigen::Ref<const Points3>& points, const State& start, int& iterations, int& runs,
                 bool refine = false) {
     State state = start;
-    const EstimatorReport report = estimator_->run(points, state, frame_.outlier_density,
-                                                   refine ? options_.refine_estimator : options_.explore_estimator);
+    EstimatorOptions settings = refine ? options_.refine_estimator : options_.explore_estimator;
+    settings.min_sigma = options_.min_sigma_over_extent * frame_.extent;  // unit-free
+    const EstimatorReport report = estimator_->run(points, state, frame_.outlier_density, settings);
     iterations += report.lm_iterations;
     ++runs;
     Candidate c;
@@ -342,6 +355,39 @@ inline std::vector<ShapeState<5>> similar_shapes(const ShapeState<5>& s, const E
     scales_from_extent(c, points, weights);
     out.push_back(c);
   }
+  return out;
+}
+
+/// A superparaboloid's surface is unchanged by a1,a2 -> l a1,a2 and a3 -> l^(2/e1) a3; only its
+/// rim height a3 moves, and distances do not pin it from above (nothing penalises surface that
+/// no point lies on). So the rim is put where the data ends: at the highest inlier.
+inline void rim_at_data(Candidate& c, const Eigen::Ref<const Points3>& points, const Eigen::VectorXd& weights) {
+  double top = 0.0;
+  for (Eigen::Index i = 0; i < points.cols(); ++i) {
+    if (weights(i) <= 0.5) continue;
+    top = std::max(top, c.state.world_R_shape.col(2).dot(points.col(i) - c.state.world_t_shape));
+  }
+  const double a3 = c.state.shape(2), e1 = c.state.shape(3);
+  if (!(top > 0.0) || !(a3 > 0.0)) return;
+  const double lambda = std::pow(top / a3, e1 / 2.0);
+  c.state.shape(0) *= lambda;
+  c.state.shape(1) *= lambda;
+  c.state.shape(2) = top;
+}
+
+/// The same superellipsoid re-labelled so that its longest semi-axis is z (right-handed frame).
+inline ShapeState<5> longest_axis_as_z(const ShapeState<5>& s) {
+  int z = 0;
+  s.shape.head<3>().maxCoeff(&z);
+  if (z == 2) return s;
+  const int x = (z + 1) % 3, y = (z + 2) % 3;
+  ShapeState<5> out = s;
+  out.world_R_shape.col(0) = s.world_R_shape.col(x);
+  out.world_R_shape.col(1) = s.world_R_shape.col(y);
+  out.world_R_shape.col(2) = s.world_R_shape.col(z);
+  out.shape.head<3>() << s.shape(x), s.shape(y), s.shape(z);
+  out.shape(3) = 1.0;  // the profile exponent belongs to the old z: restart it round
+  out.shape(4) = s.shape(4);
   return out;
 }
 
@@ -476,7 +522,7 @@ inline FitResult fit(const Eigen::Ref<const Points3>& cloud, const FitOptions& o
       for (int round = 0; options.similarity_switching && round < options.switch_rounds && !pool.empty(); ++round) {
         std::vector<Explored> improved;
         for (const auto& e : pool) {
-          const double margin = 1e-6 * std::abs(e.candidate.report.negative_log_likelihood);
+          const double margin = 1e-6 * static_cast<double>(explore.cols());
           for (const auto& similar : similar_shapes(ModelFitter<SuperellipsoidModel>::from(e.candidate), explore, e.weights)) {
             Candidate c = fitter.run(explore, similar, iterations, runs);
             if (c.report.negative_log_likelihood < e.candidate.report.negative_log_likelihood - margin) {
@@ -495,22 +541,30 @@ inline FitResult fit(const Eigen::Ref<const Points3>& cloud, const FitOptions& o
                          options.model == ModelChoice::closed_automatic;
       const bool bend = options.model == ModelChoice::bent_superellipsoid || options.model == ModelChoice::automatic ||
                         options.model == ModelChoice::closed_automatic;
+      // Tapering and bending act along z: start them with the base fit's longest axis as z.
+      const ShapeState<5> along = longest_axis_as_z(ModelFitter<SuperellipsoidModel>::from(base));
       if (taper) {
         ModelFitter<TaperedSuperellipsoidModel> tapered(frame, options);
-        ShapeState<7> s;
-        s.shape << base.state.shape.head<5>(), 0.0, 0.0;
-        s.world_R_shape = base.state.world_R_shape;
-        s.world_t_shape = base.state.world_t_shape;
-        finals.push_back(tapered.run(refine, s, iterations, runs, true));
+        Candidate best_tapered;
+        for (int k = 0; k < 3; ++k) {  // no taper, and tapering either way
+          ShapeState<7> s;
+          s.shape << along.shape, 0.3 * (k - 1), 0.3 * (k - 1);
+          s.world_R_shape = along.world_R_shape;
+          s.world_t_shape = along.world_t_shape;
+          Candidate c = tapered.run(explore, s, iterations, runs);
+          if (k == 0 || better(c, best_tapered)) best_tapered = c;
+        }
+        finals.push_back(
+            tapered.run(refine, ModelFitter<TaperedSuperellipsoidModel>::from(best_tapered), iterations, runs, true));
       }
       if (bend) {
         ModelFitter<BentSuperellipsoidModel> bent(frame, options);
         Candidate best_bent;
-        for (int k = 0; k < 4; ++k) {
+        for (int k = 0; k < 4; ++k) {  // a slight bend towards each side
           ShapeState<7> s;
-          s.shape << base.state.shape.head<5>(), 0.2 / frame.extent, k * std::numbers::pi / 2;
-          s.world_R_shape = base.state.world_R_shape;
-          s.world_t_shape = base.state.world_t_shape;
+          s.shape << along.shape, 0.3 / along.shape(2), k * std::numbers::pi / 2;
+          s.world_R_shape = along.world_R_shape;
+          s.world_t_shape = along.world_t_shape;
           Candidate c = bent.run(explore, s, iterations, runs);
           if (k == 0 || better(c, best_bent)) best_bent = c;
         }
@@ -526,7 +580,9 @@ inline FitResult fit(const Eigen::Ref<const Points3>& cloud, const FitOptions& o
         if (first || better(c, best)) best = c;
         first = false;
       }
-      finals.push_back(fitter.run(refine, ModelFitter<SuperparaboloidModel>::from(best), iterations, runs, true));
+      Candidate open = fitter.run(refine, ModelFitter<SuperparaboloidModel>::from(best), iterations, runs, true);
+      rim_at_data(open, refine, fitter.estimator().weights());
+      finals.push_back(open);
     }
   }
 

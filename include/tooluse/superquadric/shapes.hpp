@@ -134,13 +134,31 @@ struct Superparaboloid {
   Scalar inside_outside(const Vec3<Scalar>& p) const { return height(p.x(), p.y()) / scale.z() - p.z() / scale.z(); }
   Scalar level(const Vec3<Scalar>& p) const { return height(p.x(), p.y()) - p.z(); }
 
-  /// First-order (Sampson) distance to the surface, > 0 below it; beyond the rim height the
-  /// vertical overshoot is added so points above the rim count as off the shape.
+  /// Distance to the surface from two exact one-dimensional ones: d_v, vertical (exact where the
+  /// surface is flat), and d_h, horizontal towards the axis (exact where it is steep). For a
+  /// locally planar surface at slope theta, d_v d_h / hypot(d_v, d_h) = d_v cos(theta) is the true
+  /// distance, whatever the slope, with no gradient whose first-order estimate fails on steep,
+  /// sharp-exponent walls. > 0 below/outside the surface; points above the rim height add their
+  /// overshoot.
   Scalar radial_distance(const Vec3<Scalar>& p) const {
+    using std::exp;
+    using std::log;
     using std::sqrt;
-    Scalar gx, gy;
-    const Scalar g = height(p.x(), p.y(), &gx, &gy) - p.z();
-    Scalar d = g / sqrt(Scalar(1) + gx * gx + gy * gy);
+    constexpr double eps2 = kSmoothEpsilon * kSmoothEpsilon;
+    const Scalar log_xy =
+        log_sum_exp(Scalar(detail::log_square_ratio(p.x(), scale.x()) / e2), Scalar(detail::log_square_ratio(p.y(), scale.y()) / e2));
+    // rho = A^(e2/2) is the superelliptic radius (degree 1 in x, y); the surface is z = a3 rho^(2/e1).
+    const Scalar log_rho = e2 / Scalar(2) * log_xy;
+    const Scalar d_v = scale.z() * exp(Scalar(2) / e1 * log_rho) - p.z();
+    const Scalar planar = sqrt(p.x() * p.x() + p.y() * p.y() + Scalar(eps2));
+    Scalar d = d_v;  // at or below the apex height no horizontal ray meets the surface
+    if (value_of(p.z()) > 0.0) {
+      const Scalar log_rho_surface = e1 / Scalar(2) * (log(p.z()) - log(scale.z()));
+      const Scalar d_h = planar * (Scalar(1) - exp(log_rho_surface - log_rho));
+      // d_v and d_h share their sign (both compare rho with the surface's rho at this height);
+      // the product of two negatives must stay negative, hence |d_h|.
+      d = d_v * sqrt(d_h * d_h + Scalar(eps2)) / sqrt(d_v * d_v + d_h * d_h + Scalar(eps2));
+    }
     if (value_of(p.z()) > value_of(scale.z())) {
       const Scalar over = p.z() - scale.z();
       d = (value_of(d) < 0 ? Scalar(-1) : Scalar(1)) * sqrt(d * d + over * over);

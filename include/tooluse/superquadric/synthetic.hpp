@@ -97,16 +97,18 @@ inline double mean_nearest_distance(const Points3& from, const Points3& to) {
 
 /// The protocol's error: symmetric mean nearest-neighbour distance between densely sampled
 /// surfaces, divided by the mean semi-axis of `truth`. Success is below 0.05.
+/// Each direction measures from about `samples` points to a four times denser sampling of the
+/// other surface, so that two samplings of one surface score near 0 rather than at their spacing.
 inline double recovery_error(const SuperquadricModel& truth, const SuperquadricModel& fitted, int samples = 1500) {
-  auto dense = [&](const SuperquadricModel& m) {
+  auto dense = [&](const SuperquadricModel& m, int count) {
     return visit(m, [&](const auto& posed) {
       const double area_guess = 4.0 * std::numbers::pi * std::pow(m.scale.prod(), 2.0 / 3.0);
-      return sample_surface(posed, std::sqrt(area_guess / samples));
+      return sample_surface(posed, std::sqrt(area_guess / count));
     });
   };
-  const Points3 a = dense(truth), b = dense(fitted);
-  const double symmetric = 0.5 * (detail::mean_nearest_distance(a, b) + detail::mean_nearest_distance(b, a));
-  return symmetric / truth.scale.mean();
+  const double to_fitted = detail::mean_nearest_distance(dense(truth, samples), dense(fitted, 4 * samples));
+  const double to_truth = detail::mean_nearest_distance(dense(fitted, samples), dense(truth, 4 * samples));
+  return 0.5 * (to_fitted + to_truth) / truth.scale.mean();
 }
 
 }  // namespace tooluse::superquadric
