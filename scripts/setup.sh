@@ -67,7 +67,8 @@ case "$cmd" in
     cmake --build "$build" -j"$jobs"
     run_tests "$build" "release"
     if [ "$sanitize" -eq 1 ]; then
-      configure "$build-asan" Debug -DTOOLUSE_BUILD_TESTS=ON -DTOOLUSE_SANITIZE=ON \
+      # RelWithDebInfo: sanitizers need no -O0, and Eigen at -O0 is tens of times slower.
+      configure "$build-asan" RelWithDebInfo -DTOOLUSE_BUILD_TESTS=ON -DTOOLUSE_SANITIZE=ON \
         -DTOOLUSE_BUILD_BENCHMARKS=OFF -DTOOLUSE_BUILD_EXAMPLES=OFF
       cmake --build "$build-asan" -j"$jobs"
       ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \

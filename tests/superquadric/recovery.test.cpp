@@ -37,7 +37,7 @@ TEST_CASE("recovery: partial + noise (EMS 73 %)", "[superquadric][recovery]") {
   CHECK(success_rate(sq::RecoveryCondition::partial_noise) >= (kCases == 30 ? 0.85 : 0.73));
 }
 TEST_CASE("recovery: partial + noise + 40 % outliers (EMS 70 %)", "[superquadric][recovery]") {
-  CHECK(success_rate(sq::RecoveryCondition::partial_noise_outliers) >= 0.70);
+  CHECK(success_rate(sq::RecoveryCondition::partial_noise_outliers) >= (kCases == 30 ? 0.76 : 0.70));
 }
 TEST_CASE("recovery: complete + 40 % outliers (EMS 90 %)", "[superquadric][recovery]") {
   CHECK(success_rate(sq::RecoveryCondition::complete_outliers) >= (kCases == 30 ? 0.93 : 0.90));

@@ -62,10 +62,10 @@ class Estimator {
   Estimator(ShapeResidual residual, ShapeVector lower, ShapeVector upper)
       : residual_(std::move(residual)), lower_(lower), upper_(upper), bound_(upper) {}
 
-  /// Runs EM from `state` (updated in place) on `points`; `outlier_density` is the uniform
-  /// density (1/m^3) of the outlier component. Returns the final mixture statistics.
-  EstimatorReport run(const Eigen::Ref<const Points3>& points, State& state, double outlier_density,
-                      const EstimatorOptions& options) {
+  /// Runs EM from `state` (updated in place) on `points`; `log_outlier_density` holds, per point,
+  /// the log of the outlier component's density (1/m^3) there. Returns the final mixture statistics.
+  EstimatorReport run(const Eigen::Ref<const Points3>& points, State& state,
+                      const Eigen::Ref<const Eigen::VectorXd>& log_outlier_density, const EstimatorOptions& options) {
     const Eigen::Index n = points.cols();
     weights_.resize(n);
     bound_ = upper_;
@@ -78,7 +78,7 @@ class Estimator {
     double previous_nll = std::numeric_limits<double>::infinity();
     double lambda = 1e-3;
     for (int em = 0; em < options.max_em_iterations; ++em) {
-      const double nll = expectation(sigma2, outlier_ratio, outlier_density);
+      const double nll = expectation(sigma2, outlier_ratio, log_outlier_density);
       report.em_iterations = em + 1;
       // Absolute change per point: units only shift the likelihood by a constant.
       if (std::abs(previous_nll - nll) <= options.tolerance * static_cast<double>(n)) break;
@@ -96,7 +96,7 @@ class Estimator {
       sigma2 = std::max((weights_.array() * residuals_.array().square()).sum() / (3.0 * total),
                         square(options.min_sigma));
     }
-    report.negative_log_likelihood = expectation(sigma2, outlier_ratio, outlier_density);
+    report.negative_log_likelihood = expectation(sigma2, outlier_ratio, log_outlier_density);
     report.sigma = std::sqrt(sigma2);
     report.outlier_ratio = outlier_ratio;
     const double total = weights_.sum();
@@ -131,12 +131,12 @@ class Estimator {
   }
 
   // Fills weights_ from residuals_; returns the mixture's negative log-likelihood.
-  double expectation(double sigma2, double outlier_ratio, double outlier_density) {
+  double expectation(double sigma2, double outlier_ratio, const Eigen::Ref<const Eigen::VectorXd>& log_outlier_density) {
     const double log_norm = -1.5 * std::log(2.0 * std::numbers::pi * sigma2) + std::log(1.0 - outlier_ratio);
-    const double log_out = std::log(outlier_ratio * outlier_density);
     log_in_ = log_norm - 0.5 / sigma2 * residuals_.array().square();
+    log_out_ = std::log(outlier_ratio) + log_outlier_density.array();
     // log(exp(a) + exp(b)) = max + log(1 + exp(-|a - b|))
-    log_total_ = log_in_.max(log_out) + (1.0 + (-(log_in_ - log_out).abs()).exp()).log();
+    log_total_ = log_in_.max(log_out_) + (1.0 + (-(log_in_ - log_out_).abs()).exp()).log();
     weights_ = (log_in_ - log_total_).exp().matrix();
     return -log_total_.sum();
   }
@@ -197,7 +197,7 @@ class Estimator {
   Points3 shape_points_;
   Eigen::Matrix<double, N, Eigen::Dynamic> full_, weighted_;
   Eigen::VectorXd residuals_, trial_, weights_;
-  Eigen::ArrayXd log_in_, log_total_;
+  Eigen::ArrayXd log_in_, log_out_, log_total_;
 };
 
 }  // namespace tooluse::superquadric

@@ -53,6 +53,8 @@ struct FitOptions {
   double exponent_max = 2.0;
   bool similarity_switching = true;
   int switch_rounds = 1;          ///< rounds of similarity switches
+  int switch_probe_iterations = 6;   ///< EM steps a switch gets before it must show promise
+  double switch_probe_margin = 0.5;  ///< how far behind (nats per point) a probed switch may be
   std::uint64_t seed = 0;         ///< of the subsampling permutation
   /// EM settings for the starts and switches (coarse) and for the final refinement.
   EstimatorOptions explore_estimator{.max_em_iterations = 20, .tolerance = 1e-3};
@@ -154,7 +156,23 @@ struct RobustFrame {
   PrincipalAxes axes;
   Eigen::Vector3d low, high;  ///< 5th / 95th percentiles of the projections on the axes
   double extent = 0.0;        ///< largest 5-95 % range
-  double outlier_density = 0.0;
+  // The outlier component: half uniform over the grown bounding box, half a Gaussian with the
+  // whole cloud's mean and covariance, since stray points crowd around the object, not evenly.
+  double uniform_density = 0.0;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d covariance_inverse = Eigen::Matrix3d::Identity();
+  double gaussian_log_norm = 0.0;
+
+  static constexpr double kUniformShare = 0.5;
+  Eigen::VectorXd log_outlier_density(const Eigen::Ref<const Points3>& points) const {
+    Eigen::VectorXd out(points.cols());
+    for (Eigen::Index i = 0; i < points.cols(); ++i) {
+      const Eigen::Vector3d d = points.col(i) - mean;
+      const double gaussian = std::exp(gaussian_log_norm - 0.5 * d.dot(covariance_inverse * d));
+      out(i) = std::log(kUniformShare * uniform_density + (1.0 - kUniformShare) * gaussian);
+    }
+    return out;
+  }
 };
 
 inline RobustFrame robust_frame(const Eigen::Ref<const Points3>& points) {
@@ -197,7 +215,13 @@ inline RobustFrame robust_frame(const Eigen::Ref<const Points3>& points) {
   // core's size in each axis): on a clean cloud, declaring surface points outliers must not pay.
   const Eigen::Vector3d box =
       (points.rowwise().maxCoeff() - points.rowwise().minCoeff()).cwiseMax(0.5 * frame.extent).cwiseMax(1e-9);
-  frame.outlier_density = 1.0 / (2.0 * box).prod();
+  frame.uniform_density = 1.0 / (2.0 * box).prod();
+  frame.mean = points.rowwise().mean();
+  const Points3 centred = points.colwise() - frame.mean;
+  const Eigen::Matrix3d covariance = centred * centred.transpose() / static_cast<double>(n) +
+                                     Eigen::Matrix3d::Identity() * (1e-6 * frame.extent * frame.extent);
+  frame.covariance_inverse = covariance.inverse();
+  frame.gaussian_log_norm = -0.5 * std::log(std::pow(2.0 * std::numbers::pi, 3) * covariance.determinant());
   return frame;
 }
 
@@ -248,11 +272,12 @@ class ModelFitter {
   }
 
   Candidate run(const Eigen::Ref<const Points3>& points, const State& start, int& iterations, int& runs,
-                bool refine = false) {
+                bool refine = false, int max_em_iterations = 0) {
     State state = start;
     EstimatorOptions settings = refine ? options_.refine_estimator : options_.explore_estimator;
+    if (max_em_iterations > 0) settings.max_em_iterations = max_em_iterations;
     settings.min_sigma = options_.min_sigma_over_extent * frame_.extent;  // unit-free
-    const EstimatorReport report = estimator_->run(points, state, frame_.outlier_density, settings);
+    const EstimatorReport report = estimator_->run(points, state, frame_.log_outlier_density(points), settings);
     iterations += report.lm_iterations;
     ++runs;
     Candidate c;
@@ -519,12 +544,33 @@ inline FitResult fit(const Eigen::Ref<const Points3>& cloud, const FitOptions& o
       Candidate best = pool.front().candidate;
       for (const auto& e : pool)
         if (better(e.candidate, best)) best = e.candidate;
+      // Starts that ended in the same solution (same likelihood, same semi-axes as a set) switch once.
+      auto same_solution = [&](const Candidate& a, const Candidate& b) {
+        Eigen::Vector3d sa = a.state.shape.head<3>(), sb = b.state.shape.head<3>();
+        std::sort(sa.data(), sa.data() + 3);
+        std::sort(sb.data(), sb.data() + 3);
+        return std::abs(a.report.negative_log_likelihood - b.report.negative_log_likelihood) <
+                   1e-3 * static_cast<double>(explore.cols()) &&
+               (sa - sb).norm() < 1e-2 * sa.norm();
+      };
+      std::vector<Explored> distinct;
+      for (const auto& e : pool) {
+        bool seen = false;
+        for (const auto& d : distinct) seen = seen || same_solution(d.candidate, e.candidate);
+        if (!seen) distinct.push_back(e);
+      }
+      pool = std::move(distinct);
       for (int round = 0; options.similarity_switching && round < options.switch_rounds && !pool.empty(); ++round) {
         std::vector<Explored> improved;
         for (const auto& e : pool) {
           const double margin = 1e-6 * static_cast<double>(explore.cols());
           for (const auto& similar : similar_shapes(ModelFitter<SuperellipsoidModel>::from(e.candidate), explore, e.weights)) {
-            Candidate c = fitter.run(explore, similar, iterations, runs);
+            // A short probe first: switches that are far behind after a few EM steps are dropped.
+            Candidate c = fitter.run(explore, similar, iterations, runs, false, options.switch_probe_iterations);
+            const double behind = (c.report.negative_log_likelihood - e.candidate.report.negative_log_likelihood) /
+                                  static_cast<double>(explore.cols());
+            if (behind > options.switch_probe_margin) continue;
+            c = fitter.run(explore, ModelFitter<SuperellipsoidModel>::from(c), iterations, runs);
             if (c.report.negative_log_likelihood < e.candidate.report.negative_log_likelihood - margin) {
               if (better(c, best)) best = c;
               improved.push_back({c, fitter.estimator().weights()});
