@@ -28,14 +28,13 @@ void fit_benchmark(benchmark::State& state, sq::ModelKind kind, sq::FitBackend b
   sq::FitOptions options;
   options.model = choice_for(kind);
   options.backend = backend;
-  double error = 0.0;
+  sq::FitResult r;
   for (auto _ : state) {
-    const sq::FitResult r = sq::fit(cloud, options);
+    r = sq::fit(cloud, options);
     benchmark::DoNotOptimize(r.model.scale.data());
-    error = sq::recovery_error(truth, r.model, 600);
   }
   state.counters["points"] = static_cast<double>(cloud.cols());
-  state.counters["error"] = error;
+  state.counters["error"] = sq::recovery_error(truth, r.model);  // outside the timed loop
 }
 
 void BM_Fit_Superellipsoid(benchmark::State& s) { fit_benchmark(s, sq::ModelKind::superellipsoid, sq::FitBackend::native); }

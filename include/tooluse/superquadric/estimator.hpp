@@ -77,6 +77,7 @@ class Estimator {
     double sigma2 = std::max(residuals_.squaredNorm() / (3.0 * static_cast<double>(n)), square(options.min_sigma));
     double previous_nll = std::numeric_limits<double>::infinity();
     double lambda = 1e-3;
+    int stalled = 0;
     for (int em = 0; em < options.max_em_iterations; ++em) {
       const double nll = expectation(sigma2, outlier_ratio, log_outlier_density);
       report.em_iterations = em + 1;
@@ -89,10 +90,15 @@ class Estimator {
         outlier_ratio = std::clamp(1.0 - total / static_cast<double>(n), 1e-3, options.max_outlier_ratio);
       }
       bound_scales_by_extent(points, state, options.max_scale_over_extent);
+      bool moved = false;
       for (int it = 0; it < options.lm_iterations_per_em; ++it) {
         ++report.lm_iterations;
         if (!levenberg_marquardt_step(points, state, lambda)) break;
+        moved = true;
       }
+      // On an exact fit only the spread keeps shrinking towards its floor: the shape is done.
+      if (!moved && ++stalled >= 2) break;
+      if (moved) stalled = 0;
       sigma2 = std::max((weights_.array() * residuals_.array().square()).sum() / (3.0 * total),
                         square(options.min_sigma));
     }
