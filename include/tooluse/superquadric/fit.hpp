@@ -560,15 +560,18 @@ inline FitResult fit(const Eigen::Ref<const Points3>& cloud, const FitOptions& o
         if (!seen) distinct.push_back(e);
       }
       pool = std::move(distinct);
+      // Probes see every other explore point (a strided view, no copy).
+      const Eigen::Map<const Points3, 0, Eigen::OuterStride<>> probe_points(explore.data(), 3, (explore.cols() + 1) / 2,
+                                                                           Eigen::OuterStride<>(6));
       for (int round = 0; options.similarity_switching && round < options.switch_rounds && !pool.empty(); ++round) {
         std::vector<Explored> improved;
         for (const auto& e : pool) {
           const double margin = 1e-6 * static_cast<double>(explore.cols());
           for (const auto& similar : similar_shapes(ModelFitter<SuperellipsoidModel>::from(e.candidate), explore, e.weights)) {
             // A short probe first: switches that are far behind after a few EM steps are dropped.
-            Candidate c = fitter.run(explore, similar, iterations, runs, false, options.switch_probe_iterations);
-            const double behind = (c.report.negative_log_likelihood - e.candidate.report.negative_log_likelihood) /
-                                  static_cast<double>(explore.cols());
+            Candidate c = fitter.run(probe_points, similar, iterations, runs, false, options.switch_probe_iterations);
+            const double behind = c.report.negative_log_likelihood / static_cast<double>(probe_points.cols()) -
+                                  e.candidate.report.negative_log_likelihood / static_cast<double>(explore.cols());
             if (behind > options.switch_probe_margin) continue;
             c = fitter.run(explore, ModelFitter<SuperellipsoidModel>::from(c), iterations, runs);
             if (c.report.negative_log_likelihood < e.candidate.report.negative_log_likelihood - margin) {
