@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
 
   try {
     std::filesystem::create_directories(out_dir);
+    out_dir = std::filesystem::absolute(out_dir).lexically_normal().string();
     std::printf("tooluse demo: the scrape / scoop / cut skills are not part of this build yet.\n"
                 "Running the pipeline stage that is: superquadric recovery under the EMS protocol\n"
                 "(%d random shapes per condition, fixed seeds).\n\n", cases);
