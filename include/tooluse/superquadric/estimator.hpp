@@ -31,7 +31,7 @@ struct ShapeState {
 
 struct EstimatorOptions {
   int max_em_iterations = 40;
-  int lm_iterations_per_em = 2;
+  int lm_iterations_per_em = 1;  ///< one Gauss-Newton step per E-step: measured faster and no less accurate than 2
   double initial_outlier_ratio = 0.1;
   bool estimate_outlier_ratio = true;
   double max_outlier_ratio = 0.5;  ///< the surface explains at least half of the points
