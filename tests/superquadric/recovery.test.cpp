@@ -40,5 +40,5 @@ TEST_CASE("recovery: partial + noise + 40 % outliers (EMS 70 %)", "[superquadric
   CHECK(success_rate(sq::RecoveryCondition::partial_noise_outliers) >= (kCases == 30 ? 0.76 : 0.70));
 }
 TEST_CASE("recovery: complete + 40 % outliers (EMS 90 %)", "[superquadric][recovery]") {
-  CHECK(success_rate(sq::RecoveryCondition::complete_outliers) >= (kCases == 30 ? 0.93 : 0.90));
+  CHECK(success_rate(sq::RecoveryCondition::complete_outliers) >= (kCases == 30 ? 0.96 : 0.90));
 }
