@@ -1,5 +1,6 @@
 #include "tooluse/superquadric/fit.hpp"
 
+#undef CHECK  // glog's, defined through Ceres; these tests use Catch's
 #include <catch2/catch.hpp>
 #include <algorithm>
 #include <limits>

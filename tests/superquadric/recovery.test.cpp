@@ -1,10 +1,12 @@
 // The EMS synthetic protocol (see ANCHORS in the docs): success rates per condition on fixed
 // seeds, asserted at the level tooluse reaches, which is at or above EMS's published row.
-#include <catch2/catch.hpp>
 #include <cstdio>
 
 #include "tooluse/superquadric/fit.hpp"
 #include "tooluse/superquadric/synthetic.hpp"
+
+#undef CHECK  // glog's, defined through Ceres; these tests use Catch's
+#include <catch2/catch.hpp>
 
 namespace sq = tooluse::superquadric;
 

@@ -2,10 +2,11 @@
 
 #include <ceres/jet.h>
 
-#include <catch2/catch.hpp>
-
 #include "tooluse/core/random.hpp"
 #include "tooluse/superquadric/fit.hpp"  // the Jet residual adaptor
+
+#undef CHECK  // glog's, defined through Ceres; these tests use Catch's
+#include <catch2/catch.hpp>
 
 namespace sq = tooluse::superquadric;
 using Eigen::Vector3d;
