@@ -115,20 +115,12 @@ struct Superparaboloid {
     return {detail::cast_vector<T>(scale), scalar_cast<T>(e1), scalar_cast<T>(e2)};
   }
 
-  /// The surface height above the apex, a3 h(x, y), and its gradient in x and y.
-  Scalar height(const Scalar& x, const Scalar& y, Scalar* dheight_dx = nullptr, Scalar* dheight_dy = nullptr) const {
+  /// The surface height above the apex at (x, y): a3 ((x/a1)^(2/e2) + (y/a2)^(2/e2))^(e2/e1).
+  Scalar height(const Scalar& x, const Scalar& y) const {
     using std::exp;
-    const Scalar pu = detail::log_square_ratio(x, scale.x()) / e2;
-    const Scalar pv = detail::log_square_ratio(y, scale.y()) / e2;
-    const Scalar log_xy = log_sum_exp(pu, pv);
-    const Scalar h = exp(e2 / e1 * log_xy);
-    if (dheight_dx != nullptr) {
-      // d h / dx = h * mu * 2x / (e1 (x^2 + eps^2)), mu = u^(1/e2) / A, and likewise for y.
-      const Scalar eps2 = Scalar(kSmoothEpsilon * kSmoothEpsilon);
-      *dheight_dx = scale.z() * h * exp(pu - log_xy) * Scalar(2) * x / (e1 * (x * x + eps2));
-      *dheight_dy = scale.z() * h * exp(pv - log_xy) * Scalar(2) * y / (e1 * (y * y + eps2));
-    }
-    return scale.z() * h;
+    const Scalar log_xy =
+        log_sum_exp(Scalar(detail::log_square_ratio(x, scale.x()) / e2), Scalar(detail::log_square_ratio(y, scale.y()) / e2));
+    return scale.z() * exp(e2 / e1 * log_xy);
   }
   /// h(x, y) - z/a3: < 0 in the cavity (above the surface), > 0 below and around it.
   Scalar inside_outside(const Vec3<Scalar>& p) const { return height(p.x(), p.y()) / scale.z() - p.z() / scale.z(); }
