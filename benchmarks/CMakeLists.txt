@@ -2,3 +2,9 @@ find_package(benchmark REQUIRED)
 add_executable(bench_superquadric_fit superquadric_fit.bench.cpp)
 target_link_libraries(bench_superquadric_fit PRIVATE tooluse::fit benchmark::benchmark tooluse_build_flags)
 target_include_directories(bench_superquadric_fit PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+
+find_package(orocos_kdl REQUIRED)   # the peer measured beside tooluse's kinematics
+add_executable(bench_kinematics kinematics.bench.cpp)
+target_link_libraries(bench_kinematics PRIVATE tooluse::kinematics ${orocos_kdl_LIBRARIES} benchmark::benchmark
+                      tooluse_build_flags)
+target_include_directories(bench_kinematics PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)

@@ -25,6 +25,23 @@ tooluse_add_test(NAME test_superquadric_recovery SOURCES superquadric/recovery.t
 tooluse_add_test(NAME test_io SOURCES io/picture.test.cpp io/fit_json.test.cpp LINK tooluse::io tooluse::fit)
 tooluse_add_test(NAME test_perception_io SOURCES perception/cloud_io.test.cpp LINK tooluse::perception)
 
+# Kinematics against KDL (a test-only oracle) and the expression language against finite
+# differences and ceres::Jet.
+find_package(orocos_kdl REQUIRED)
+tooluse_add_test(NAME test_kinematics SOURCES kinematics/chain.test.cpp kinematics/urdf.test.cpp
+                 LINK tooluse::kinematics Ceres::ceres ${orocos_kdl_LIBRARIES})
+tooluse_add_test(NAME test_kinematics_assets SOURCES kinematics/real_pr2.test.cpp
+                 LINK tooluse::kinematics ${orocos_kdl_LIBRARIES} ASSETS)
+tooluse_add_test(NAME test_expr SOURCES expr/expr.test.cpp LINK tooluse::kinematics Ceres::ceres)
+
+# Misused expressions fail to compile with a message that says what was expected.
+add_executable(tooluse_expr_misuse EXCLUDE_FROM_ALL expr/misuse/scalar_plus_vector.cpp)
+target_link_libraries(tooluse_expr_misuse PRIVATE tooluse::kinematics)
+add_test(NAME expr_misuse_is_explained
+         COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target tooluse_expr_misuse)
+set_tests_properties(expr_misuse_is_explained PROPERTIES LABELS "build" TIMEOUT 600
+  PASS_REGULAR_EXPRESSION "adds two expressions with the same number of rows")
+
 # The command-line program, run as a user runs it.
 if(TARGET tooluse_cli)
   tooluse_add_test(NAME test_cli SOURCES apps/cli.test.cpp LINK tooluse::fit tooluse::io)
