@@ -8,3 +8,9 @@ add_executable(bench_kinematics kinematics.bench.cpp)
 target_link_libraries(bench_kinematics PRIVATE tooluse::kinematics ${orocos_kdl_LIBRARIES} benchmark::benchmark
                       tooluse_build_flags)
 target_include_directories(bench_kinematics PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)
+
+find_package(ALGLIB REQUIRED)   # the peer measured beside tooluse's QP solver
+add_executable(bench_control control.bench.cpp)
+target_link_libraries(bench_control PRIVATE tooluse::kinematics ${ALGLIB_LIB} benchmark::benchmark tooluse_build_flags)
+target_include_directories(bench_control PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(bench_control SYSTEM PRIVATE ${ALGLIB_INCLUDE_DIRS}/..)

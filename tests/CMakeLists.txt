@@ -35,6 +35,7 @@ tooluse_add_test(NAME test_kinematics_assets SOURCES kinematics/real_pr2.test.cp
 tooluse_add_test(NAME test_expr SOURCES expr/expr.test.cpp LINK tooluse::kinematics Ceres::ceres)
 
 tooluse_add_test(NAME test_control_qp SOURCES control/qp.test.cpp LINK tooluse::core)
+tooluse_add_test(NAME test_control SOURCES control/controller.test.cpp LINK tooluse::kinematics)
 
 # Misused expressions fail to compile with a message that says what was expected.
 add_executable(tooluse_expr_misuse EXCLUDE_FROM_ALL expr/misuse/scalar_plus_vector.cpp)

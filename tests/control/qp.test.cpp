@@ -112,6 +112,28 @@ TEST_CASE("a warm-started solve gives the cold solution", "[control][qp]") {
   }
 }
 
+TEST_CASE("a repeated problem is solved on the remembered active set without iterations", "[control][qp]") {
+  tooluse::Rng rng(12);
+  int hot = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const Problem p = random_feasible_problem(rng, 21, 17);
+    Solver warm(21, 17), cold(21, 17);
+    cold.options().warm_start = false;
+    Solution first(21, 17), again(21, 17), reference(21, 17);
+    REQUIRE(warm.solve(p, first) == ctl::QpStatus::optimal);
+    REQUIRE(warm.solve(p, again) == ctl::QpStatus::optimal);
+    REQUIRE(cold.solve(p, reference) == ctl::QpStatus::optimal);
+    hot += again.iterations == 0;
+    CHECK((again.x - reference.x).lpNorm<Eigen::Infinity>() < 1e-8 * (1 + reference.x.lpNorm<Eigen::Infinity>()));
+    const auto e = qp_check::kkt_error(p, again);
+    CHECK(e.primal < 1e-7);
+    CHECK(e.stationarity < 1e-7 * (1 + p.gradient.lpNorm<Eigen::Infinity>()));
+    CHECK(e.signs_ok);
+  }
+  // a set may be refused as too close to singular; then the full method runs
+  CHECK(hot > 180);
+}
+
 TEST_CASE("infeasible problems are reported as such", "[control][qp]") {
   SECTION("contradicting rows") {
     Problem p(2, 2);

@@ -16,6 +16,7 @@
 // iterations with a status; the solution is finite whenever the status is `optimal`.
 // A solver remembers its last active set and tries those constraints first in the next solve
 // (a warm start): along a trajectory the active set rarely changes between ticks.
+#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <algorithm>
 #include <array>
@@ -116,6 +117,11 @@ class DenseQpSolver {
     state_.setZero(n_ + m_);
     previous_active_.setConstant(n_, -1);
     previous_count_ = 0;
+    N_.setZero(n_, n_);
+    Nh_.setZero(n_, n_);
+    G_.setZero(n_, n_);
+    b_.setZero(n_);
+    h_inv_sqrt_.setZero(n_);
   }
 
   QpOptions& options() { return options_; }
@@ -301,18 +307,74 @@ class DenseQpSolver {
     return best;
   }
 
+  /// The warm start: if the previous solve's active set is still the right one, the solution is
+  /// the minimum on it, x = H⁻¹(N u − g) with (Nᵀ H⁻¹ N) u = b + Nᵀ H⁻¹ g. It is accepted only if
+  /// it passes the optimality test itself (multipliers of inequalities ≥ 0, every constraint
+  /// met), so a wrong guess costs one small factorisation and falls back to the full method.
+  bool solve_on_previous_active_set(const Problem& p) {
+    const int q = previous_count_;
+    for (int k = 0; k < q; ++k) {
+      const int code = previous_active_[k];
+      const int id = code >> 1;
+      const Scalar side = (code & 1) ? Scalar(-1) : Scalar(1);
+      const Scalar bound = (code & 1) ? upper_of(p, id) : lower_of(p, id);
+      if (!std::isfinite(bound)) return false;
+      if (id < n_) {
+        N_.col(k).setZero();
+        N_(id, k) = side;
+      } else {
+        N_.col(k) = side * p.A.row(id - n_).transpose();
+      }
+      b_[k] = side * bound;
+    }
+    for (int i = 0; i < n_; ++i) {
+      h_inv_sqrt_[i] = Scalar(1) / std::sqrt(p.hessian_diagonal[i]);
+      x_[i] = -p.gradient[i] / p.hessian_diagonal[i];
+    }
+    auto N = N_.leftCols(q);
+    auto Nh = Nh_.leftCols(q);
+    Nh = h_inv_sqrt_.asDiagonal() * N;
+    G_.resize(q, q);  // within the fixed maximum: no allocation
+    G_.noalias() = Nh.transpose() * Nh;
+    auto rhs = u_.head(q);
+    rhs = b_.head(q);
+    rhs.noalias() -= N.transpose() * x_;
+    llt_.compute(G_);
+    if (llt_.info() != Eigen::Success) return false;
+    // reject a nearly singular set: its multipliers would be noise
+    const auto diagonal = llt_.matrixLLT().diagonal().head(q);
+    if (!(diagonal.minCoeff() > Scalar(1e-7) * diagonal.maxCoeff())) return false;
+    llt_.solveInPlace(rhs);
+    for (int k = 0; k < q; ++k) {
+      const int id = previous_active_[k] >> 1;
+      if (!is_equality(p, id) && u_[k] < Scalar(0)) return false;
+    }
+    x_.noalias() += h_inv_sqrt_.asDiagonal() * (Nh * u_.head(q));
+    if (!x_.allFinite()) return false;
+    Ax_.noalias() = p.A * x_;
+    const Scalar tol = Scalar(options_.feasibility_tolerance);
+    for (int i = 0; i < n_; ++i)
+      if (p.lower[i] - x_[i] > tol || x_[i] - p.upper[i] > tol) return false;
+    for (int k = 0; k < m_; ++k)
+      if (p.lower_A[k] - Ax_[k] > tol * row_norm_[k] || Ax_[k] - p.upper_A[k] > tol * row_norm_[k]) return false;
+    q_ = q;
+    for (int k = 0; k < q; ++k) active_[k] = previous_active_[k];
+    return true;
+  }
+
   QpStatus solve_impl(const Problem& p, int& iterations) {
     const QpStatus input = check_input(p);
     if (input != QpStatus::optimal) return input;
     const Scalar inf = std::numeric_limits<Scalar>::infinity();
     const int max_iterations = options_.max_iterations > 0 ? options_.max_iterations : 10 * (n_ + m_) + 10;
-    // Unconstrained minimum; J = L⁻ᵀ with H = L Lᵀ diagonal.
+    // The unconstrained minimum, J = L⁻ᵀ with H = L Lᵀ diagonal (after the warm attempt below).
+    for (int k = 0; k < m_; ++k) row_norm_[k] = p.A.row(k).norm();
+    if (options_.warm_start && previous_count_ > 0 && solve_on_previous_active_set(p)) return QpStatus::optimal;
     J_.setZero();
     for (int i = 0; i < n_; ++i) {
       J_(i, i) = Scalar(1) / std::sqrt(p.hessian_diagonal[i]);
       x_[i] = -p.gradient[i] / p.hessian_diagonal[i];
     }
-    for (int k = 0; k < m_; ++k) row_norm_[k] = p.A.row(k).norm();
     q_ = 0;
     state_.setZero(n_ + m_);
     for (int k = 0; k < m_; ++k) {
@@ -387,6 +449,12 @@ class DenseQpSolver {
   StateVector state_;
   IndexV previous_active_;
   int previous_count_ = 0;
+  // warm start workspace
+  using MatrixActive = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic, 0, NV, NV>;
+  MatrixVV N_, Nh_;
+  MatrixActive G_;
+  VectorV b_, h_inv_sqrt_;
+  Eigen::LLT<MatrixActive> llt_;
 };
 
 }  // namespace tooluse::control
