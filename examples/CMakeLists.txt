@@ -1,2 +1,4 @@
 add_executable(01_fit_superquadric 01_fit_superquadric.cpp)
 target_link_libraries(01_fit_superquadric PRIVATE tooluse::fit tooluse_build_flags)
+add_executable(02_reach_with_the_controller 02_reach_with_the_controller.cpp)
+target_link_libraries(02_reach_with_the_controller PRIVATE tooluse::kinematics tooluse_build_flags)
