@@ -23,12 +23,12 @@ get_filename_component(TOOLUSE_ASSETS_DIR "${TOOLUSE_ASSETS_DIR}" ABSOLUTE)
 
 list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
 include(tooluseDependencies)   # the same file the installed config uses
-tooluse_find_dependencies(core fit perception kinematics sim io)
+tooluse_find_dependencies(core fit perception kinematics sim mesh io)
 
 # ---------------------------------------------------------------------------------------------
 # The library: header-only INTERFACE targets, one per component, plus the umbrella.
 # Each component names only the dependencies its headers include.
-set(tooluse_components core fit perception kinematics sim io)
+set(tooluse_components core fit perception kinematics sim mesh io)
 add_library(tooluse_core INTERFACE)
 target_include_directories(tooluse_core INTERFACE
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
@@ -46,6 +46,9 @@ target_link_libraries(tooluse_kinematics INTERFACE tooluse_core urdfdom::urdfdom
 
 add_library(tooluse_sim INTERFACE)
 target_link_libraries(tooluse_sim INTERFACE tooluse_core PkgConfig::BULLET)
+
+add_library(tooluse_mesh INTERFACE)
+target_link_libraries(tooluse_mesh INTERFACE tooluse_core assimp::assimp)
 
 add_library(tooluse_io INTERFACE)
 target_link_libraries(tooluse_io INTERFACE tooluse_core nlohmann_json::nlohmann_json PkgConfig::STB)
@@ -95,7 +98,7 @@ endif()
 # Install: headers, the exported targets, the config with one find_dependency block a component.
 install(DIRECTORY include/tooluse DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS tooluse_tooluse tooluse_core tooluse_fit tooluse_perception tooluse_kinematics
-        tooluse_sim tooluse_io EXPORT tooluseTargets)
+        tooluse_sim tooluse_mesh tooluse_io EXPORT tooluseTargets)
 set(tooluse_cmake_dir ${CMAKE_INSTALL_DATADIR}/cmake/tooluse)
 install(EXPORT tooluseTargets NAMESPACE tooluse:: DESTINATION ${tooluse_cmake_dir})
 configure_package_config_file(cmake/tooluseConfig.cmake.in

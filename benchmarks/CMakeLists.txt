@@ -14,3 +14,7 @@ add_executable(bench_control control.bench.cpp)
 target_link_libraries(bench_control PRIVATE tooluse::kinematics ${ALGLIB_LIB} benchmark::benchmark tooluse_build_flags)
 target_include_directories(bench_control PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(bench_control SYSTEM PRIVATE ${ALGLIB_INCLUDE_DIRS}/..)
+
+add_executable(bench_sim sim.bench.cpp)
+target_link_libraries(bench_sim PRIVATE tooluse::sim tooluse::kinematics benchmark::benchmark tooluse_build_flags)
+target_include_directories(bench_sim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

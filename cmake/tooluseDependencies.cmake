@@ -38,6 +38,8 @@ macro(tooluse_find_dependencies)
       if(NOT TARGET PkgConfig::BULLET)
         pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET GLOBAL bullet-float64)
       endif()
+    elseif(_tooluse_c STREQUAL "mesh")
+      _tooluse_find(assimp 5)   # mesh files: STL, OBJ, PLY, DAE
     elseif(_tooluse_c STREQUAL "io")
       _tooluse_find(nlohmann_json 3)
       _tooluse_find(PkgConfig)

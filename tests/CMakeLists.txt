@@ -37,6 +37,9 @@ tooluse_add_test(NAME test_expr SOURCES expr/expr.test.cpp LINK tooluse::kinemat
 tooluse_add_test(NAME test_control_qp SOURCES control/qp.test.cpp LINK tooluse::core)
 tooluse_add_test(NAME test_control SOURCES control/controller.test.cpp LINK tooluse::kinematics)
 
+tooluse_add_test(NAME test_sim SOURCES sim/sim.test.cpp LINK tooluse::sim tooluse::kinematics)
+tooluse_add_test(NAME test_sim_assets SOURCES sim/real_pr2.test.cpp LINK tooluse::sim tooluse::kinematics tooluse::mesh ASSETS)
+
 # Misused expressions fail to compile with a message that says what was expected.
 add_executable(tooluse_expr_misuse EXCLUDE_FROM_ALL expr/misuse/scalar_plus_vector.cpp)
 target_link_libraries(tooluse_expr_misuse PRIVATE tooluse::kinematics)

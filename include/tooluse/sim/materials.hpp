@@ -1,0 +1,213 @@
+#pragma once
+// The materials a skill works on, and how success is measured on them.
+//   Butter: a small box stuck to the tool by a constraint that breaks above a force (after a grace
+//     period in which the arm gets going), then falls freely. Success: it ends in the container.
+//   Grains: spheres settled in a container before the skill. Success: the fraction held by the
+//     tool after the lift.
+//   A cuttable block: a lattice of spheres glued to their neighbours by breakable constraints.
+//     Success: the blade's plane splits it, no unbroken glue crossing it.
+#include <functional>
+#include <numeric>
+
+#include "tooluse/sim/world.hpp"
+
+namespace tooluse::sim {
+
+/// A success measure: its value, the threshold it is judged by, and the verdict.
+struct Metric {
+  std::string name;
+  double value = 0;
+  double threshold = 0;
+  bool success = false;
+};
+
+struct ButterOptions {
+  Eigen::Vector3d size{0.03, 0.02, 0.01};  ///< m
+  double mass = 0.001;                     ///< kg
+  double friction = 0.2;
+  double breaking_force = 5.0;  ///< N
+  double grace_seconds = 1.0;   ///< the glue cannot break before this
+};
+
+class Butter {
+ public:
+  /// A lump at world_T_butter, glued to `tool` where it is.
+  Butter(World& world, btRigidBody* tool, const Eigen::Isometry3d& world_T_butter, ButterOptions options = {})
+      : options_(options), start_time_(world.time()), dt_(world.dt()) {
+    if (!(options.breaking_force > 0)) throw Error("butter breaking force must be positive");
+    body_ = world.add_box("butter", options.size / 2, options.mass, world_T_butter, {options.friction});
+    glue_ = world.glue(tool, body_);  // unbreakable during the grace period
+  }
+  /// Call once per step or tick: arms the breaking threshold after the grace period.
+  void update(const World& world) {
+    if (!armed_ && world.time() - start_time_ >= options_.grace_seconds) {
+      glue_->setBreakingImpulseThreshold(options_.breaking_force * dt_);
+      armed_ = true;
+    }
+  }
+  bool attached() const { return glue_->isEnabled(); }
+  Eigen::Vector3d position() const { return to_eigen(body_->getWorldTransform().getOrigin()); }
+  btRigidBody* body() const { return body_; }
+
+  /// Success: detached and its centre inside the container's cavity.
+  Metric inside(const std::function<bool(const Eigen::Vector3d&)>& in_container) const {
+    const bool in = !attached() && in_container(position());
+    return {"butter in container", in ? 1.0 : 0.0, 0.5, in};
+  }
+
+ private:
+  ButterOptions options_;
+  double start_time_;
+  double dt_;
+  btRigidBody* body_ = nullptr;
+  btTypedConstraint* glue_ = nullptr;
+  bool armed_ = false;
+};
+
+struct GrainsOptions {
+  int count = 100;
+  double radius = 0.015;  ///< the original's 15 mm; smaller grains suit smaller containers
+  double mass = 0.001;
+  double friction = 0.4;
+  double rolling_friction = 0.0;  ///< > 0 adds three solver rows per contact; damping is cheaper
+  double angular_damping = 0.2;
+};
+
+class Grains {
+ public:
+  /// Spawns grains on a hexagonal-ish grid of layers above `world_p_centre` within `radius` of
+  /// the vertical through it, then lets them fall.
+  Grains(World& world, const Eigen::Vector3d& world_p_centre, double spawn_radius, GrainsOptions options = {}) : options_(options) {
+    if (options.count < 1 || options.count > 100000) throw Error("grain count must be 1 to 100000");
+    if (!(options.radius > 0) || !(spawn_radius > options.radius)) throw Error("grains must be smaller than the area they are spawned in");
+    const double pitch = 2.1 * options.radius;
+    std::vector<Eigen::Vector2d> ring;
+    const int n = static_cast<int>(std::floor((spawn_radius - options.radius) / pitch));
+    for (int i = -n; i <= n; ++i)
+      for (int j = -n; j <= n; ++j) {
+        const Eigen::Vector2d p(i * pitch, j * pitch);
+        if (p.norm() <= spawn_radius - options.radius) ring.push_back(p);
+      }
+    for (int k = 0; k < options.count; ++k) {
+      const int layer = k / static_cast<int>(ring.size());
+      // odd layers shifted by a quarter pitch so that they nest into the layer below
+      const Eigen::Vector2d shift = (layer % 2) ? Eigen::Vector2d(0.25 * pitch, 0.25 * pitch) : Eigen::Vector2d(0.0, 0.0);
+      const Eigen::Vector2d xy = ring[k % ring.size()] + shift;
+      Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+      T.translation() = world_p_centre + Eigen::Vector3d(xy.x(), xy.y(), options.radius + layer * pitch);
+      bodies_.push_back(world.add_sphere("grain", options.radius, options.mass, T,
+                                         {options.friction, options.rolling_friction}));
+      bodies_.back()->setDamping(0.0, options.angular_damping);
+    }
+  }
+  int count() const { return static_cast<int>(bodies_.size()); }
+  std::vector<Eigen::Vector3d> positions() const {
+    std::vector<Eigen::Vector3d> out;
+    for (const btRigidBody* b : bodies_) out.push_back(to_eigen(b->getWorldTransform().getOrigin()));
+    return out;
+  }
+  int count_where(const std::function<bool(const Eigen::Vector3d&)>& predicate) const {
+    int n = 0;
+    for (const btRigidBody* b : bodies_) n += predicate(to_eigen(b->getWorldTransform().getOrigin()));
+    return n;
+  }
+  /// Success: the fraction of grains the predicate says are held (e.g. above the container and
+  /// resting on the tool) reaches `threshold`.
+  Metric held(const std::function<bool(const Eigen::Vector3d&)>& in_tool, double threshold = 0.05) const {
+    const double f = static_cast<double>(count_where(in_tool)) / count();
+    return {"fraction of grains held", f, threshold, f >= threshold};
+  }
+  const std::vector<btRigidBody*>& bodies() const { return bodies_; }
+
+ private:
+  GrainsOptions options_;
+  std::vector<btRigidBody*> bodies_;
+};
+
+struct BlockOptions {
+  int nx = 8, ny = 8, nz = 2;
+  double radius = 0.01;
+  double total_mass = 0.5;
+  double friction = 0.1;
+  double breaking_force = 2.0;  ///< N per glue joint
+};
+
+class CuttableBlock {
+ public:
+  /// Resting with its bottom centre at world_p_bottom_centre, rows along x and y.
+  CuttableBlock(World& world, const Eigen::Vector3d& world_p_bottom_centre, BlockOptions options = {}) : options_(options) {
+    if (options.nx < 1 || options.ny < 1 || options.nz < 1 || options.nx * options.ny * options.nz > 20000)
+      throw Error("block lattice must have 1 to 20000 spheres");
+    if (!(options.radius > 0) || !(options.total_mass > 0) || !(options.breaking_force > 0))
+      throw Error("block radius, mass and breaking force must be positive");
+    const double d = 2 * options.radius;
+    const double m = options.total_mass / (options.nx * options.ny * options.nz);
+    auto index = [&](int i, int j, int k) { return (k * options.ny + j) * options.nx + i; };
+    for (int k = 0; k < options.nz; ++k)
+      for (int j = 0; j < options.ny; ++j)
+        for (int i = 0; i < options.nx; ++i) {
+          Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+          T.translation() = world_p_bottom_centre + Eigen::Vector3d((i - (options.nx - 1) / 2.0) * d, (j - (options.ny - 1) / 2.0) * d,
+                                                                    options.radius + k * d);
+          spheres_.push_back(world.add_sphere("block", options.radius, m, T, {options.friction}));
+        }
+    const double impulse = options.breaking_force * world.dt();
+    for (int k = 0; k < options.nz; ++k)
+      for (int j = 0; j < options.ny; ++j)
+        for (int i = 0; i < options.nx; ++i) {
+          const int a = index(i, j, k);
+          if (i + 1 < options.nx) add_glue(world, a, index(i + 1, j, k), impulse);
+          if (j + 1 < options.ny) add_glue(world, a, index(i, j + 1, k), impulse);
+          if (k + 1 < options.nz) add_glue(world, a, index(i, j, k + 1), impulse);
+        }
+  }
+
+  int sphere_count() const { return static_cast<int>(spheres_.size()); }
+  int intact_glue() const {
+    return static_cast<int>(std::count_if(glue_.begin(), glue_.end(), [](const Glue& g) { return g.constraint->isEnabled(); }));
+  }
+  int glue_count() const { return static_cast<int>(glue_.size()); }
+  Eigen::Vector3d position(int i) const { return to_eigen(spheres_[i]->getWorldTransform().getOrigin()); }
+
+  /// Connected groups of spheres over unbroken glue.
+  int groups() const {
+    std::vector<int> parent(spheres_.size());
+    std::iota(parent.begin(), parent.end(), 0);
+    std::function<int(int)> find = [&](int x) { return parent[x] == x ? x : parent[x] = find(parent[x]); };
+    for (const Glue& g : glue_)
+      if (g.constraint->isEnabled()) parent[find(g.a)] = find(g.b);
+    int n = 0;
+    for (int i = 0; i < static_cast<int>(parent.size()); ++i) n += find(i) == i;
+    return n;
+  }
+  /// Unbroken glue joints whose spheres lie on both sides of a plane (the blade's path).
+  int glue_across(const Eigen::Vector3d& plane_point, const Eigen::Vector3d& plane_normal) const {
+    int n = 0;
+    for (const Glue& g : glue_) {
+      if (!g.constraint->isEnabled()) continue;
+      const double sa = (position(g.a) - plane_point).dot(plane_normal), sb = (position(g.b) - plane_point).dot(plane_normal);
+      n += (sa > 0) != (sb > 0);
+    }
+    return n;
+  }
+  /// Success: no glue left across the blade's plane and the block in at least two groups.
+  Metric cut(const Eigen::Vector3d& plane_point, const Eigen::Vector3d& plane_normal) const {
+    const int across = glue_across(plane_point, plane_normal);
+    const bool ok = across == 0 && groups() >= 2;
+    return {"glue joints left across the cut", static_cast<double>(across), 0.0, ok};
+  }
+  const std::vector<btRigidBody*>& spheres() const { return spheres_; }
+
+ private:
+  struct Glue {
+    int a, b;
+    btTypedConstraint* constraint;
+  };
+  void add_glue(World& world, int a, int b, double impulse) { glue_.push_back({a, b, world.glue(spheres_[a], spheres_[b], impulse)}); }
+
+  BlockOptions options_;
+  std::vector<btRigidBody*> spheres_;
+  std::vector<Glue> glue_;
+};
+
+}  // namespace tooluse::sim

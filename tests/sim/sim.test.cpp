@@ -1,0 +1,245 @@
+#include "tooluse/sim/robot.hpp"
+
+#include <catch2/catch.hpp>
+
+#include "kinematics/test_support.hpp"
+#include "tooluse/geometry/procedural.hpp"
+#include "tooluse/sim/materials.hpp"
+#include "tooluse/sim/recording.hpp"
+
+namespace sim = tooluse::sim;
+namespace kin = tooluse::kinematics;
+using Eigen::Vector3d;
+using Catch::Contains;
+
+namespace {
+
+const std::vector<std::string> arm_joints{"torso_lift_joint",     "r_shoulder_pan_joint", "r_shoulder_lift_joint",
+                                          "r_upper_arm_roll_joint", "r_elbow_flex_joint", "r_forearm_roll_joint",
+                                          "r_wrist_flex_joint",   "r_wrist_roll_joint"};
+
+Eigen::VectorXd start_q() {
+  Eigen::VectorXd q(8);
+  q << 0.1, -0.6, 0.3, -1.2, -1.4, 0.3, -0.9, 0.2;
+  return q;
+}
+
+sim::RobotOptions arm_options() {
+  sim::RobotOptions o;
+  o.active_joints = arm_joints;
+  for (int i = 0; i < 8; ++i) o.initial_positions[arm_joints[i]] = start_q()[i];
+  o.locked_positions = {{"l_shoulder_pan_joint", 1.5}, {"l_shoulder_lift_joint", 1.2}, {"l_elbow_flex_joint", -2.0},
+                        {"r_gripper_l_finger_joint", 0.3}, {"l_gripper_l_finger_joint", 0.3}};
+  return o;
+}
+
+Eigen::Isometry3d at(const Vector3d& p) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.translation() = p;
+  return T;
+}
+
+/// A bowl on the table (as the triangle mesh, or as convex pieces) with grains poured into it.
+struct BowlWithGrains {
+  tooluse::BowlDimensions bowl;
+  Vector3d origin;
+  sim::Grains grains;
+  BowlWithGrains(sim::World& world, int count, bool as_pieces)
+      : origin(world.options().table_top_centre + Vector3d(0, 0, bowl.wall)),
+        grains(with_bowl(world, as_pieces), origin + Vector3d(0, 0, 0.01), bowl.bottom_radius, options(count)) {}
+  sim::World& with_bowl(sim::World& world, bool as_pieces) const {
+    if (as_pieces)
+      world.add_static_compound("bowl", tooluse::bowl_convex_pieces(bowl), at(origin));
+    else
+      world.add_static_mesh("bowl", tooluse::make_bowl(bowl), at(origin));
+    return world;
+  }
+  static sim::GrainsOptions options(int count) {
+    sim::GrainsOptions g;
+    g.count = count;
+    g.radius = 0.008;
+    return g;
+  }
+};
+
+}  // namespace
+
+TEST_CASE("simulated link poses agree with the kinematic chain", "[sim]") {
+  sim::World world;
+  sim::Robot robot(world, test_support::pr2(), arm_options());
+  REQUIRE(robot.dof() == 8);
+  CHECK(robot.joint_names() == arm_joints);
+  const kin::Chain chain = kin::Chain::build(test_support::pr2(), "base_footprint", "r_gripper_tool_frame");
+  kin::ChainData<double> fk(chain);
+  tooluse::Rng rng(3);
+  for (int t = 0; t < 10; ++t) {
+    const Eigen::VectorXd q = test_support::random_q(chain, rng);
+    robot.set_positions(q);
+    kin::forward_kinematics(chain, q, fk);
+    const Eigen::Isometry3d T = robot.world_T_link("r_gripper_tool_frame");
+    CHECK((T.translation() - fk.tip.world_p).norm() < 1e-9);
+    CHECK((T.linear() - fk.tip.world_R).norm() < 1e-9);
+  }
+}
+
+TEST_CASE("the PR2 holds its pose under gravity", "[sim]") {
+  sim::World world;
+  sim::Robot robot(world, test_support::pr2(), arm_options());
+  robot.hold_positions(start_q());
+  world.step(10000);  // 10 s
+  const Eigen::VectorXd drift = robot.positions() - start_q();
+  CHECK(drift.cwiseAbs().maxCoeff() < 2e-3);
+  CHECK(robot.velocities().cwiseAbs().maxCoeff() < 1e-3);
+}
+
+TEST_CASE("commanded joint velocities are tracked and joint limits hold", "[sim]") {
+  sim::World world;
+  sim::Robot robot(world, test_support::pr2(), arm_options());
+  Eigen::VectorXd command = Eigen::VectorXd::Zero(8);
+  command[4] = 0.3;  // elbow flex
+  command[2] = -0.2;  // shoulder lift
+  robot.command_velocities(command);
+  world.step(200);
+  const Eigen::VectorXd q0 = robot.positions();
+  world.step(500);
+  const Eigen::VectorXd mean_velocity = (robot.positions() - q0) / 0.5;
+  CHECK(mean_velocity[4] == Approx(0.3).margin(0.01));
+  CHECK(mean_velocity[2] == Approx(-0.2).margin(0.01));
+  CHECK(std::abs(mean_velocity[1]) < 0.01);
+  // drive the elbow into its upper limit (0 rad) and beyond
+  command.setZero();
+  command[4] = 1.0;
+  robot.command_velocities(command);
+  world.step(3000);
+  CHECK(robot.positions()[4] < 0.0 + 0.01);
+  CHECK(robot.positions()[4] > -0.05);
+}
+
+TEST_CASE("mimic joints of an active joint follow it", "[sim]") {
+  sim::World world;
+  sim::RobotOptions o = arm_options();
+  o.locked_positions.erase("r_gripper_l_finger_joint");
+  o.active_joints.push_back("r_gripper_l_finger_joint");
+  sim::Robot robot(world, test_support::pr2(), o);
+  Eigen::VectorXd command = Eigen::VectorXd::Zero(9);
+  command[8] = 0.2;
+  robot.command_velocities(command);
+  world.step(1000);
+  const double master = robot.positions()[8];
+  CHECK(master > 0.1);
+  // the right finger turns the other way about its own axis: the fingers stay mirror images
+  const Eigen::Isometry3d palm = robot.world_T_link("r_gripper_palm_link");
+  const Vector3d l = palm.inverse() * robot.world_T_link("r_gripper_l_finger_tip_link").translation();
+  const Vector3d r = palm.inverse() * robot.world_T_link("r_gripper_r_finger_tip_link").translation();
+  CHECK(l.x() == Approx(r.x()).margin(2e-3));
+  CHECK(l.y() == Approx(-r.y()).margin(2e-3));
+}
+
+TEST_CASE("grains settle and stay in a bowl", "[sim][materials]") {
+  for (bool as_pieces : {false, true}) {
+    sim::World world;
+    const BowlWithGrains scene(world, 60, as_pieces);
+    world.step(3000);
+    auto inside = [&](const Vector3d& p) {
+      const Vector3d local = p - scene.origin;
+      return local.z() > 0 && local.z() < scene.bowl.depth + 0.016 &&
+             local.head<2>().norm() < scene.bowl.inner_radius(local.z()) + 2e-3;  // pieces: a 16-gon
+    };
+    const std::string kind = as_pieces ? "convex pieces" : "triangle mesh";
+    INFO(kind);
+    CHECK(scene.grains.count_where(inside) == 60);
+    double fastest = 0;
+    for (const btRigidBody* b : scene.grains.bodies()) fastest = std::max(fastest, double(b->getLinearVelocity().length()));
+    CHECK(fastest < 0.02);
+  }
+}
+
+TEST_CASE("butter comes off above its breaking force and not below", "[sim][materials]") {
+  for (double force : {3.0, 8.0}) {
+    sim::WorldOptions options;
+    options.table = false;
+    sim::World world(options);
+    btRigidBody* tool = world.add_box("tool", Vector3d(0.05, 0.03, 0.002), 0.0, at(Vector3d(0, 0, 1)));
+    sim::Butter butter(world, tool, at(Vector3d(0, 0, 1 - 0.002 - 0.005)));
+    for (int i = 0; i < 1500; ++i) {
+      butter.update(world);
+      if (world.time() > 1.1) butter.body()->applyCentralForce(btVector3(0, 0, -force));
+      world.step();
+    }
+    INFO("force " << force);
+    CHECK(butter.attached() == (force < 5.0));
+    if (force > 5.0) CHECK(butter.position().z() < 0.9);  // it fell
+  }
+}
+
+TEST_CASE("the block breaks where the blade passes and only there", "[sim][materials]") {
+  sim::World world;
+  const Vector3d bottom = world.options().table_top_centre;
+  sim::CuttableBlock block(world, bottom);
+  const Vector3d plane_point = bottom, plane_normal = Vector3d::UnitX();
+  const int across_before = block.glue_across(plane_point, plane_normal);
+  REQUIRE(across_before == 16);  // 8 rows x 2 layers
+  world.step(200);               // settle
+  btRigidBody* blade = world.add_box("blade", Vector3d(0.001, 0.12, 0.04), 0.0, at(bottom + Vector3d(0, 0, 0.1)));
+  blade->setCollisionFlags(blade->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
+  // down at 5 cm/s until the blade's edge is 1 mm above the table
+  for (double z = bottom.z() + 0.1; z > bottom.z() + 0.04 + 0.001; z -= 0.05 * world.dt()) {
+    btTransform T = blade->getWorldTransform();
+    T.setOrigin(btVector3(bottom.x(), bottom.y(), z));
+    blade->setWorldTransform(T);
+    world.step();
+  }
+  const sim::Metric cut = block.cut(plane_point, plane_normal);
+  CHECK(cut.success);
+  CHECK(block.groups() >= 2);
+  const int broken_elsewhere = block.glue_count() - across_before - block.intact_glue();
+  CHECK(broken_elsewhere <= block.glue_count() / 20);
+}
+
+TEST_CASE("two identical runs give identical states", "[sim][determinism]") {
+  auto run = [] {
+    sim::World world;
+    sim::Robot robot(world, test_support::pr2(), arm_options());
+    const BowlWithGrains scene(world, 30, true);
+    const sim::Grains& grains = scene.grains;
+    sim::Recorder recorder(50.0);
+    Eigen::VectorXd command = Eigen::VectorXd::Zero(8);
+    for (int tick = 0; tick < 100; ++tick) {
+      command[2] = 0.3 * std::sin(0.05 * tick);
+      command[4] = 0.2 * std::cos(0.07 * tick);
+      robot.command_velocities(command);
+      world.step(10);
+      recorder.offer(world.time(), robot.positions(), robot.world_T_link("r_gripper_tool_frame"), grains.positions());
+    }
+    return recorder.frames();
+  };
+  const auto a = run();
+  const auto b = run();
+  REQUIRE(a.size() == 50);  // 1 s at 50 Hz
+  REQUIRE(a.size() == b.size());
+  CHECK(a == b);
+  CHECK(!(a.front() == a.back()));  // the runs did move
+}
+
+TEST_CASE("bad meshes and bad robot options give clear errors", "[sim]") {
+  sim::World world;
+  tooluse::TriangleMesh empty;
+  CHECK_THROWS_WITH(world.add_convex_hull("x", empty, 1.0, at(Vector3d::Zero())), Contains("empty"));
+  tooluse::TriangleMesh bowl = tooluse::make_bowl({});
+  tooluse::TriangleMesh huge = bowl;
+  huge.vertices *= 1000.0;
+  CHECK_THROWS_WITH(world.add_static_mesh("bowl", huge, at(Vector3d::Zero())), Contains("millimetres"));
+  tooluse::TriangleMesh nan = bowl;
+  nan.vertices(1, 3) = std::nan("");
+  CHECK_THROWS_WITH(world.add_static_mesh("bowl", nan, at(Vector3d::Zero())), Contains("non-finite"));
+  tooluse::TriangleMesh bad_faces = bowl;
+  bad_faces.faces(0, 0) = 100000;
+  CHECK_THROWS_WITH(world.add_static_mesh("bowl", bad_faces, at(Vector3d::Zero())), Contains("index"));
+  sim::RobotOptions o = arm_options();
+  o.active_joints.push_back("r_gripper_r_finger_joint");
+  CHECK_THROWS_WITH(sim::Robot(world, test_support::pr2(), o), Contains("mimic"));
+  o = arm_options();
+  o.locked_positions["r_elbow_flex_joint"] = 0.0;
+  CHECK_THROWS_WITH(sim::Robot(world, test_support::pr2(), o), Contains("both active and locked"));
+  CHECK_THROWS_WITH(sim::World(sim::WorldOptions{0.0}), Contains("time step"));
+}
