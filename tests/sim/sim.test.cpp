@@ -221,6 +221,35 @@ TEST_CASE("two identical runs give identical states", "[sim][determinism]") {
   CHECK(!(a.front() == a.back()));  // the runs did move
 }
 
+TEST_CASE("bodies from meshes get their mass and inertia from the mesh", "[sim]") {
+  // a closed box mesh, 10 x 6 x 2 cm, its corner at the origin
+  tooluse::TriangleMesh box;
+  box.vertices.resize(3, 8);
+  for (int i = 0; i < 8; ++i) box.vertices.col(i) = Vector3d((i & 1) * 0.10, ((i >> 1) & 1) * 0.06, ((i >> 2) & 1) * 0.02);
+  const int faces[12][3] = {{0, 2, 3}, {0, 3, 1}, {4, 5, 7}, {4, 7, 6}, {0, 1, 5}, {0, 5, 4},
+                            {2, 6, 7}, {2, 7, 3}, {0, 4, 6}, {0, 6, 2}, {1, 3, 7}, {1, 7, 5}};  // outward
+  box.faces.resize(3, 12);
+  for (int f = 0; f < 12; ++f) box.faces.col(f) = Eigen::Vector3i(faces[f][0], faces[f][1], faces[f][2]);
+  const double density = 700;  // wood
+  const tooluse::MassProperties m = tooluse::mass_properties(box, density);
+  const double mass = density * 0.10 * 0.06 * 0.02;
+  CHECK(m.volume == Approx(0.10 * 0.06 * 0.02));
+  CHECK(m.mass == Approx(mass));
+  CHECK((m.centre - Vector3d(0.05, 0.03, 0.01)).norm() < 1e-12);
+  CHECK(m.inertia(0, 0) == Approx(mass / 12 * (0.06 * 0.06 + 0.02 * 0.02)));
+  CHECK(m.inertia(2, 2) == Approx(mass / 12 * (0.10 * 0.10 + 0.06 * 0.06)));
+  CHECK(std::abs(m.inertia(0, 1)) < 1e-12);
+  sim::WorldOptions o;
+  o.table = false;
+  sim::World world(o);
+  btRigidBody* body = world.add_mesh_body("block", box, density, at(Vector3d(0, 0, 1)));
+  CHECK(1.0 / body->getInvMass() == Approx(mass));
+  // the body's frame is at the centre of mass, the mesh frame at the corner
+  CHECK((sim::to_eigen(body->getWorldTransform().getOrigin()) - Vector3d(0.05, 0.03, 1.01)).norm() < 1e-12);
+  world.step(100);  // it falls as a whole
+  CHECK(body->getWorldTransform().getOrigin().z() < 1.0);
+}
+
 TEST_CASE("bad meshes and bad robot options give clear errors", "[sim]") {
   sim::World world;
   tooluse::TriangleMesh empty;

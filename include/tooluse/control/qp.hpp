@@ -122,6 +122,7 @@ class DenseQpSolver {
     G_.setZero(n_, n_);
     b_.setZero(n_);
     h_inv_sqrt_.setZero(n_);
+    llt_.compute(MatrixActive::Identity(1, 1));  // a defined state: the solver may be copied or moved
   }
 
   QpOptions& options() { return options_; }

@@ -55,6 +55,46 @@ inline Points3 sample_surface(const TriangleMesh& mesh, Eigen::Index count, std:
   return out;
 }
 
+/// Mass, centre of mass and inertia (about the centre, mesh axes) of a closed mesh of uniform
+/// density, by signed tetrahedra from the origin (exact for closed, consistently wound meshes).
+struct MassProperties {
+  double volume = 0;
+  double mass = 0;
+  Vector3 centre = Vector3::Zero();
+  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();
+};
+
+inline MassProperties mass_properties(const TriangleMesh& mesh, double density) {
+  if (!(density > 0) || !std::isfinite(density)) throw Error("density must be positive");
+  if (mesh.faces.cols() == 0) throw Error("mass properties of a mesh without faces");
+  double volume = 0;
+  Vector3 first = Vector3::Zero();
+  Eigen::Matrix3d second = Eigen::Matrix3d::Zero();  // ∫ x xᵀ dV
+  for (Eigen::Index f = 0; f < mesh.faces.cols(); ++f) {
+    const Vector3 a = mesh.vertices.col(mesh.faces(0, f)), b = mesh.vertices.col(mesh.faces(1, f)),
+                  c = mesh.vertices.col(mesh.faces(2, f));
+    const double v = a.dot(b.cross(c)) / 6.0;  // signed volume of (0, a, b, c)
+    volume += v;
+    first += v * (a + b + c) / 4.0;
+    // ∫ x xᵀ over the tetrahedron (0, a, b, c) = v/20 (Σ p pᵀ + (Σ p)(Σ p)ᵀ) over its vertices
+    const Vector3 s = a + b + c;
+    second += v / 20.0 * (a * a.transpose() + b * b.transpose() + c * c.transpose() + s * s.transpose());
+  }
+  if (!(std::abs(volume) > 1e-15)) throw Error("mesh encloses no volume (open or flat?)");
+  if (volume < 0) {  // wound inside out: the same solid
+    volume = -volume;
+    first = -first;
+    second = -second;
+  }
+  MassProperties m;
+  m.volume = volume;
+  m.mass = density * volume;
+  m.centre = first / volume;
+  const Eigen::Matrix3d central = density * (second - volume * m.centre * m.centre.transpose());
+  m.inertia = Eigen::Matrix3d::Identity() * central.trace() - central;
+  return m;
+}
+
 /// Writes an ASCII PLY with vertices and faces (faces omitted when the mesh has none).
 inline void write_ply(const std::string& path, const Points3& vertices, const Eigen::Matrix3Xi& faces = {}) {
   std::ofstream out(path);

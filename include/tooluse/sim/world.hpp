@@ -7,6 +7,7 @@
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <functional>
 #include <memory>
@@ -126,6 +127,26 @@ class World {
   btRigidBody* add_convex_hull(const std::string& name, const TriangleMesh& mesh, double mass,
                                const Eigen::Isometry3d& world_T_body, Surface surface = {}) {
     return add_body(name, own(convex_hull_shape(mesh, name)), mass, world_T_body, surface);
+  }
+  /// A dynamic body from a closed mesh of uniform density (kg/m³): mass, centre and inertia from
+  /// the mesh itself, collision by its convex hull. The body's frame is the mesh's frame; Bullet
+  /// needs it at the centre of mass, so the shape is offset inside a compound.
+  btRigidBody* add_mesh_body(const std::string& name, const TriangleMesh& mesh, double density,
+                             const Eigen::Isometry3d& world_T_mesh, Surface surface = {}) {
+    check_mesh(mesh, name);
+    const MassProperties m = mass_properties(mesh, density);
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(m.inertia);
+    Eigen::Matrix3d V = eig.eigenvectors();
+    if (V.determinant() < 0) V.col(2) = -V.col(2);
+    Eigen::Isometry3d mesh_T_principal = Eigen::Isometry3d::Identity();
+    mesh_T_principal.linear() = V;
+    mesh_T_principal.translation() = m.centre;
+    auto compound = std::make_unique<btCompoundShape>(false, 1);
+    compound->addChildShape(to_bt(mesh_T_principal.inverse()), own(convex_hull_shape(mesh, name)));
+    btRigidBody* body = add_body(name, own(std::move(compound)), m.mass, world_T_mesh * mesh_T_principal, surface);
+    body->setMassProps(m.mass, to_bt(Eigen::Vector3d(eig.eigenvalues().cwiseMax(1e-12))));
+    body->updateInertiaTensor();
+    return body;
   }
   /// A static concave body (containers): the mesh's triangles, cavity kept open.
   btRigidBody* add_static_mesh(const std::string& name, const TriangleMesh& mesh, const Eigen::Isometry3d& world_T_body,
