@@ -164,6 +164,12 @@ class World {
   /// as a convex decomposition, much cheaper to collide with than its triangles.
   btRigidBody* add_static_compound(const std::string& name, const std::vector<Points3>& pieces,
                                    const Eigen::Isometry3d& world_T_body, Surface surface = {}) {
+    return add_compound(name, pieces, 0.0, world_T_body, surface);
+  }
+  /// A body made of convex pieces (a tool as compound hulls, one per part); mass 0: static.
+  /// The body's frame is the pieces' frame (inertia from the pieces' bounding box, Bullet's way).
+  btRigidBody* add_compound(const std::string& name, const std::vector<Points3>& pieces, double mass,
+                            const Eigen::Isometry3d& world_T_body, Surface surface = {}) {
     if (pieces.empty()) throw Error("compound '" + name + "' has no pieces");
     auto compound = std::make_unique<btCompoundShape>(true, static_cast<int>(pieces.size()));
     for (std::size_t i = 0; i < pieces.size(); ++i) {
@@ -173,7 +179,7 @@ class World {
       btCollisionShape* hull = own(convex_hull_shape(piece, name + " piece " + std::to_string(i)));
       compound->addChildShape(btTransform::getIdentity(), hull);
     }
-    return add_body(name, own(std::move(compound)), 0.0, world_T_body, surface);
+    return add_body(name, own(std::move(compound)), mass, world_T_body, surface);
   }
   /// Any shape the caller made; the world keeps it alive.
   btRigidBody* add_shape(const std::string& name, std::unique_ptr<btCollisionShape> shape, double mass,
