@@ -73,7 +73,7 @@ case "$cmd" in
         -DTOOLUSE_BUILD_BENCHMARKS=OFF -DTOOLUSE_BUILD_EXAMPLES=OFF
       cmake --build "$build-asan" -j"$jobs"
       ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
-        run_tests "$build-asan" "asan+ubsan"
+        LSAN_OPTIONS="suppressions=$root/tests/lsan.supp" run_tests "$build-asan" "asan+ubsan"
     fi
     echo "tooluse: build and tests took $(( $(date +%s) - start )) s" ;;
   *)
