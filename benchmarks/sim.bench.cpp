@@ -1,4 +1,5 @@
-// Physics steps of the bundled PR2 (torso + right arm active, the rest locked), alone and with
+// Physics steps (at the world's default 500 Hz) of the bundled PR2 (torso + right arm active,
+// the rest locked), alone and with
 // 100 grains in a bowl, and a whole scrape-like episode (a spatula held in the gripper with
 // butter on it, the constraint controller at 100 Hz moving it above a bowl's rim, onto it and
 // across it) with its real-time factor.
@@ -64,7 +65,7 @@ void BM_Step_PR2_100Grains(benchmark::State& state) {
   sim::GrainsOptions g;
   g.radius = 0.008;
   sim::Grains grains(world, origin + Vector3d(0, 0, 0.01), bowl.bottom_radius, g);
-  world.step(1500);  // settled before timing
+  world.run_for(1.5);  // settled before timing
   Eigen::VectorXd command = Eigen::VectorXd::Zero(8);
   int step = 0;
   for (auto _ : state) {
@@ -77,13 +78,15 @@ void BM_Step_PR2_100Grains(benchmark::State& state) {
 }
 BENCHMARK(BM_Step_PR2_100Grains);
 
-/// One scrape-like episode per iteration: 8 s of simulated time at 1 kHz physics and 100 Hz
-/// control, the tool's heel driven to 15 cm above the rim, onto it, and 20 cm across it.
-void BM_Episode_ScrapeLike(benchmark::State& state) {
+/// One scrape-like episode per iteration: 8 s of simulated time at 100 Hz control, the tool's
+/// heel driven to 15 cm above the rim, onto it, and 20 cm across it; physics at `physics_dt`.
+void episode(benchmark::State& state, double physics_dt) {
   double simulated = 0, wall = 0;
   for (auto _ : state) {
     const auto start = std::chrono::steady_clock::now();
-    sim::World world;
+    sim::WorldOptions world_options;
+    world_options.physics_dt = physics_dt;
+    sim::World world(world_options);
     sim::Robot robot(world, tooluse::bench::pr2(), arm_options());
     const tooluse::BowlDimensions bowl;
     const Vector3d origin = world.options().table_top_centre + Vector3d(-0.3, -0.25, bowl.wall);
@@ -116,7 +119,7 @@ void BM_Episode_ScrapeLike(benchmark::State& state) {
       in.q = robot.positions();
       controller.update(in, out);
       robot.command_velocities(out.command);
-      for (int s = 0; s < 10; ++s) {
+      for (int s = 0; s < static_cast<int>(std::lround(0.01 / world.dt())); ++s) {
         butter.update(world);
         world.step();
       }
@@ -127,7 +130,10 @@ void BM_Episode_ScrapeLike(benchmark::State& state) {
   }
   state.counters["real_time_factor"] = simulated / wall;
 }
+void BM_Episode_ScrapeLike(benchmark::State& state) { episode(state, sim::WorldOptions{}.physics_dt); }
+void BM_Episode_ScrapeLike_1kHz(benchmark::State& state) { episode(state, 1e-3); }
 BENCHMARK(BM_Episode_ScrapeLike)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_Episode_ScrapeLike_1kHz)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 }  // namespace
 

@@ -27,7 +27,7 @@ TEST_CASE("the real PR2 description with its meshes loads into the simulation", 
   CHECK((robot.world_T_link("r_gripper_tool_frame").translation() - fk.tip.world_p).norm() < 1e-9);
   robot.hold_positions(robot.positions());
   const Eigen::VectorXd q0 = robot.positions();
-  world.step(2000);
+  world.run_for(2.0);
   INFO("drift " << (robot.positions() - q0).transpose());
   CHECK((robot.positions() - q0).cwiseAbs().maxCoeff() < 5e-3);
 }

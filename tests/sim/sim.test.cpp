@@ -86,7 +86,7 @@ TEST_CASE("the PR2 holds its pose under gravity", "[sim]") {
   sim::World world;
   sim::Robot robot(world, test_support::pr2(), arm_options());
   robot.hold_positions(start_q());
-  world.step(10000);  // 10 s
+  world.run_for(10.0);
   const Eigen::VectorXd drift = robot.positions() - start_q();
   CHECK(drift.cwiseAbs().maxCoeff() < 2e-3);
   CHECK(robot.velocities().cwiseAbs().maxCoeff() < 1e-3);
@@ -99,9 +99,9 @@ TEST_CASE("commanded joint velocities are tracked and joint limits hold", "[sim]
   command[4] = 0.3;  // elbow flex
   command[2] = -0.2;  // shoulder lift
   robot.command_velocities(command);
-  world.step(200);
+  world.run_for(0.2);
   const Eigen::VectorXd q0 = robot.positions();
-  world.step(500);
+  world.run_for(0.5);
   const Eigen::VectorXd mean_velocity = (robot.positions() - q0) / 0.5;
   CHECK(mean_velocity[4] == Approx(0.3).margin(0.01));
   CHECK(mean_velocity[2] == Approx(-0.2).margin(0.01));
@@ -110,7 +110,7 @@ TEST_CASE("commanded joint velocities are tracked and joint limits hold", "[sim]
   command.setZero();
   command[4] = 1.0;
   robot.command_velocities(command);
-  world.step(3000);
+  world.run_for(3.0);
   CHECK(robot.positions()[4] < 0.0 + 0.01);
   CHECK(robot.positions()[4] > -0.05);
 }
@@ -124,7 +124,7 @@ TEST_CASE("mimic joints of an active joint follow it", "[sim]") {
   Eigen::VectorXd command = Eigen::VectorXd::Zero(9);
   command[8] = 0.2;
   robot.command_velocities(command);
-  world.step(1000);
+  world.run_for(1.0);
   const double master = robot.positions()[8];
   CHECK(master > 0.1);
   // the right finger turns the other way about its own axis: the fingers stay mirror images
@@ -139,7 +139,7 @@ TEST_CASE("grains settle and stay in a bowl", "[sim][materials]") {
   for (bool as_pieces : {false, true}) {
     sim::World world;
     const BowlWithGrains scene(world, 60, as_pieces);
-    world.step(3000);
+    world.run_for(3.0);
     auto inside = [&](const Vector3d& p) {
       const Vector3d local = p - scene.origin;
       return local.z() > 0 && local.z() < scene.bowl.depth + 0.016 &&
@@ -161,7 +161,7 @@ TEST_CASE("butter comes off above its breaking force and not below", "[sim][mate
     sim::World world(options);
     btRigidBody* tool = world.add_box("tool", Vector3d(0.05, 0.03, 0.002), 0.0, at(Vector3d(0, 0, 1)));
     sim::Butter butter(world, tool, at(Vector3d(0, 0, 1 - 0.002 - 0.005)));
-    for (int i = 0; i < 1500; ++i) {
+    while (world.time() < 1.5) {
       butter.update(world);
       if (world.time() > 1.1) butter.body()->applyCentralForce(btVector3(0, 0, -force));
       world.step();
@@ -179,7 +179,7 @@ TEST_CASE("the block breaks where the blade passes and only there", "[sim][mater
   const Vector3d plane_point = bottom, plane_normal = Vector3d::UnitX();
   const int across_before = block.glue_across(plane_point, plane_normal);
   REQUIRE(across_before == 16);  // 8 rows x 2 layers
-  world.step(200);               // settle
+  world.run_for(0.2);  // settle
   btRigidBody* blade = world.add_box("blade", Vector3d(0.001, 0.12, 0.04), 0.0, at(bottom + Vector3d(0, 0, 0.1)));
   blade->setCollisionFlags(blade->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
   // down at 5 cm/s until the blade's edge is 1 mm above the table
@@ -208,7 +208,7 @@ TEST_CASE("two identical runs give identical states", "[sim][determinism]") {
       command[2] = 0.3 * std::sin(0.05 * tick);
       command[4] = 0.2 * std::cos(0.07 * tick);
       robot.command_velocities(command);
-      world.step(10);
+      world.run_for(0.01);
       recorder.offer(world.time(), robot.positions(), robot.world_T_link("r_gripper_tool_frame"), grains.positions());
     }
     return recorder.frames();
@@ -246,7 +246,7 @@ TEST_CASE("bodies from meshes get their mass and inertia from the mesh", "[sim]"
   CHECK(1.0 / body->getInvMass() == Approx(mass));
   // the body's frame is at the centre of mass, the mesh frame at the corner
   CHECK((sim::to_eigen(body->getWorldTransform().getOrigin()) - Vector3d(0.05, 0.03, 1.01)).norm() < 1e-12);
-  world.step(100);  // it falls as a whole
+  world.run_for(0.1);  // it falls as a whole
   CHECK(body->getWorldTransform().getOrigin().z() < 1.0);
 }
 

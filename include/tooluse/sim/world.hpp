@@ -40,7 +40,9 @@ inline Eigen::Isometry3d to_eigen(const btTransform& T) {
 }
 
 struct WorldOptions {
-  double physics_dt = 1e-3;  ///< s per physics step
+  /// s per physics step. 500 Hz keeps the materials stable (1 g butter, 8 mm grains) and a scrape
+  /// episode 2.5× faster than 1 kHz (fewer steps, and fewer solver rows per contact per second).
+  double physics_dt = 2e-3;
   Eigen::Vector3d gravity{0, 0, -9.81};
   bool table = true;
   Eigen::Vector3d table_size{1.0, 1.6, 0.05};  ///< a slab
@@ -106,6 +108,8 @@ class World {
   void step(int count) {
     for (int i = 0; i < count; ++i) step();
   }
+  /// Steps for `seconds` of simulated time (rounded to whole steps).
+  void run_for(double seconds) { step(static_cast<int>(std::lround(seconds / options_.physics_dt))); }
 
   /// Called before every physics step, in the order added.
   void add_pre_step(std::function<void()> hook) { pre_step_.push_back(std::move(hook)); }
