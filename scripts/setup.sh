@@ -19,7 +19,7 @@ packages=(
   libeigen3-dev libceres-dev liburdfdom-dev liburdfdom-headers-dev
   libpcl-dev libbullet-dev libbullet-extras-dev
   catch2 libbenchmark-dev libcli11-dev nlohmann-json3-dev libstb-dev libassimp-dev
-  liborocos-kdl-dev   # test and benchmark oracle for the kinematics only
+  liborocos-kdl-dev libalglib-dev   # peers measured by tests and benchmarks only
 )
 
 install_deps() {

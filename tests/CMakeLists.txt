@@ -36,6 +36,7 @@ tooluse_add_test(NAME test_expr SOURCES expr/expr.test.cpp LINK tooluse::kinemat
 
 tooluse_add_test(NAME test_control_qp SOURCES control/qp.test.cpp LINK tooluse::core)
 tooluse_add_test(NAME test_control SOURCES control/controller.test.cpp LINK tooluse::kinematics)
+tooluse_add_test(NAME test_control_no_allocation SOURCES control/no_allocation.test.cpp LINK tooluse::kinematics)
 
 tooluse_add_test(NAME test_sim SOURCES sim/sim.test.cpp LINK tooluse::sim tooluse::kinematics)
 tooluse_add_test(NAME test_sim_assets SOURCES sim/real_pr2.test.cpp LINK tooluse::sim tooluse::kinematics tooluse::mesh ASSETS)

@@ -16,7 +16,6 @@
 // iterations with a status; the solution is finite whenever the status is `optimal`.
 // A solver remembers its last active set and tries those constraints first in the next solve
 // (a warm start): along a trajectory the active set rarely changes between ticks.
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <algorithm>
 #include <array>
@@ -122,7 +121,6 @@ class DenseQpSolver {
     G_.setZero(n_, n_);
     b_.setZero(n_);
     h_inv_sqrt_.setZero(n_);
-    llt_.compute(MatrixActive::Identity(1, 1));  // a defined state: the solver may be copied or moved
   }
 
   QpOptions& options() { return options_; }
@@ -335,22 +333,32 @@ class DenseQpSolver {
     auto N = N_.leftCols(q);
     auto Nh = Nh_.leftCols(q);
     Nh = h_inv_sqrt_.asDiagonal() * N;
-    G_.resize(q, q);  // within the fixed maximum: no allocation
-    G_.noalias() = Nh.transpose() * Nh;
+    auto G = G_.topLeftCorner(q, q);
+    G.noalias() = Nh.transpose() * Nh;
     auto rhs = u_.head(q);
     rhs = b_.head(q);
     rhs.noalias() -= N.transpose() * x_;
-    llt_.compute(G_);
-    if (llt_.info() != Eigen::Success) return false;
+    // Cholesky G = L Lᵀ in place (lower triangle): no allocation at any size
+    Scalar smallest = std::numeric_limits<Scalar>::infinity(), largest = 0;
+    for (int j = 0; j < q; ++j) {
+      const Scalar pivot = G(j, j) - G.row(j).head(j).squaredNorm();
+      if (!(pivot > Scalar(0))) return false;
+      const Scalar l = std::sqrt(pivot);
+      G(j, j) = l;
+      smallest = std::min(smallest, l);
+      largest = std::max(largest, l);
+      for (int i = j + 1; i < q; ++i) G(i, j) = (G(i, j) - G.row(i).head(j).dot(G.row(j).head(j))) / l;
+    }
     // reject a nearly singular set: its multipliers would be noise
-    const auto diagonal = llt_.matrixLLT().diagonal().head(q);
-    if (!(diagonal.minCoeff() > Scalar(1e-7) * diagonal.maxCoeff())) return false;
-    llt_.solveInPlace(rhs);
+    if (!(smallest > Scalar(1e-7) * largest)) return false;
+    for (int i = 0; i < q; ++i) rhs[i] = (rhs[i] - G.row(i).head(i).dot(rhs.head(i))) / G(i, i);
+    for (int i = q - 1; i >= 0; --i) rhs[i] = (rhs[i] - G.col(i).segment(i + 1, q - i - 1).dot(rhs.segment(i + 1, q - i - 1))) / G(i, i);
     for (int k = 0; k < q; ++k) {
       const int id = previous_active_[k] >> 1;
       if (!is_equality(p, id) && u_[k] < Scalar(0)) return false;
     }
-    x_.noalias() += h_inv_sqrt_.asDiagonal() * (Nh * u_.head(q));
+    z_.noalias() = Nh * u_.head(q);
+    x_ += h_inv_sqrt_.cwiseProduct(z_);
     if (!x_.allFinite()) return false;
     Ax_.noalias() = p.A * x_;
     const Scalar tol = Scalar(options_.feasibility_tolerance);
@@ -451,11 +459,8 @@ class DenseQpSolver {
   IndexV previous_active_;
   int previous_count_ = 0;
   // warm start workspace
-  using MatrixActive = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic, 0, NV, NV>;
-  MatrixVV N_, Nh_;
-  MatrixActive G_;
+  MatrixVV N_, Nh_, G_;
   VectorV b_, h_inv_sqrt_;
-  Eigen::LLT<MatrixActive> llt_;
 };
 
 }  // namespace tooluse::control

@@ -130,7 +130,7 @@ struct LinkAnchor {
   }
   template <class Ctx>
   kinematics::FramePose<context_scalar<Ctx>> pose(const Ctx& ctx) const {
-    return kinematics::link_pose(kinematics::ChainFrame{link_name, segment, segment_T_link}, ctx.workspace().fk());
+    return kinematics::link_pose(segment, segment_T_link, ctx.workspace().fk());
   }
 };
 }  // namespace detail

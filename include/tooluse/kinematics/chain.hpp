@@ -291,19 +291,24 @@ void forward_kinematics_and_jacobian(const Chain& chain, const Eigen::MatrixBase
   point_jacobian(chain, data, chain.segment_count() - 1, data.tip.world_p, data.J_tip);
 }
 
+/// World pose of a frame fixed to the moving frame of `segment` (-1: the root).
+template <class Scalar, int N>
+FramePose<Scalar> link_pose(int segment, const Eigen::Isometry3d& segment_T_link, const ChainData<Scalar, N>& data) {
+  FramePose<Scalar> out;
+  if (segment < 0) {
+    out.world_R = segment_T_link.linear().cast<Scalar>();
+    out.world_p = segment_T_link.translation().cast<Scalar>();
+  } else {
+    const FramePose<Scalar>& s = data.segments[segment];
+    out.world_R = s.world_R * segment_T_link.linear().cast<Scalar>();
+    out.world_p = s.world_p + s.world_R * segment_T_link.translation().cast<Scalar>();
+  }
+  return out;
+}
 /// World pose of any link on the chain (see Chain::frame) after forward_kinematics.
 template <class Scalar, int N>
 FramePose<Scalar> link_pose(const ChainFrame& frame, const ChainData<Scalar, N>& data) {
-  FramePose<Scalar> out;
-  if (frame.segment < 0) {
-    out.world_R = frame.segment_T_link.linear().cast<Scalar>();
-    out.world_p = frame.segment_T_link.translation().cast<Scalar>();
-  } else {
-    const FramePose<Scalar>& s = data.segments[frame.segment];
-    out.world_R = s.world_R * frame.segment_T_link.linear().cast<Scalar>();
-    out.world_p = s.world_p + s.world_R * frame.segment_T_link.translation().cast<Scalar>();
-  }
-  return out;
+  return link_pose(frame.segment, frame.segment_T_link, data);
 }
 
 }  // namespace tooluse::kinematics
