@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <new>
 
+#include "control/qp_kkt.hpp"
 #include "kinematics/test_support.hpp"
 #include "tooluse/control/phase.hpp"
 
@@ -52,14 +53,7 @@ TEST_CASE("QP solves allocate nothing, fixed-size or run-time-sized", "[control]
   }
   ctl::DenseQpSolver<double> dynamic(21, 17);
   ctl::QpSolution<double> s(21, 17);
-  ctl::QpProblem<double, 21, 17> pf;
-  pf.hessian_diagonal = p.hessian_diagonal;
-  pf.gradient = p.gradient;
-  pf.lower = p.lower;
-  pf.upper = p.upper;
-  pf.A = p.A;
-  pf.lower_A = p.lower_A;
-  pf.upper_A = p.upper_A;
+  const auto pf = qp_check::convert<ctl::QpProblem<double, 21, 17>>(p);
   ctl::DenseQpSolver<double, 21, 17> fixed;
   ctl::QpSolution<double, 21, 17> sf;
   ctl::QpStatus a{}, b{}, c{}, d{};

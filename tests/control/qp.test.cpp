@@ -236,14 +236,7 @@ TEST_CASE("fixed-size and run-time-sized solvers agree", "[control][qp]") {
   tooluse::Rng rng(5);
   for (int trial = 0; trial < 100; ++trial) {
     const Problem p = random_feasible_problem(rng, 6, 5);
-    ctl::QpProblem<double, 6, 5> pf;
-    pf.hessian_diagonal = p.hessian_diagonal;
-    pf.gradient = p.gradient;
-    pf.lower = p.lower;
-    pf.upper = p.upper;
-    pf.A = p.A;
-    pf.lower_A = p.lower_A;
-    pf.upper_A = p.upper_A;
+    const auto pf = qp_check::convert<ctl::QpProblem<double, 6, 5>>(p);
     Solver dynamic(6, 5);
     ctl::DenseQpSolver<double, 6, 5> fixed;
     Solution sd(6, 5);

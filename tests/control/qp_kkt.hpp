@@ -40,4 +40,18 @@ KktError kkt_error(const Problem& p, const Solution& s) {
   return e;
 }
 
+/// The same problem in another size representation (run-time sized → fixed, or back).
+template <class To, class From>
+To convert(const From& p) {
+  To out(p.variables(), p.rows());
+  out.hessian_diagonal = p.hessian_diagonal;
+  out.gradient = p.gradient;
+  out.lower = p.lower;
+  out.upper = p.upper;
+  out.A = p.A;
+  out.lower_A = p.lower_A;
+  out.upper_A = p.upper_A;
+  return out;
+}
+
 }  // namespace qp_check
