@@ -243,6 +243,7 @@ TEST_CASE("bodies from meshes get their mass and inertia from the mesh", "[sim]"
   o.table = false;
   sim::World world(o);
   btRigidBody* body = world.add_mesh_body("block", box, density, at(Vector3d(0, 0, 1)));
+  CHECK(world.body_name(body) == "block");
   CHECK(1.0 / body->getInvMass() == Approx(mass));
   // the body's frame is at the centre of mass, the mesh frame at the corner
   CHECK((sim::to_eigen(body->getWorldTransform().getOrigin()) - Vector3d(0.05, 0.03, 1.01)).norm() < 1e-12);

@@ -172,8 +172,6 @@ class DenseQpSolver {
   // aᵀx ≥ lower), side 1 upper (normal −a, −aᵀx ≥ −upper).
   enum : std::int8_t { inactive = 0, active = 1, redundant = 2 };
 
-  static bool finite_or_inf(Scalar v) { return !std::isnan(v); }
-
   QpStatus check_input(const Problem& p) const {
     if (p.variables() != n_ || p.rows() != m_ || p.A.rows() != m_ || p.A.cols() != n_) return QpStatus::bad_input;
     for (int i = 0; i < n_; ++i) {

@@ -16,7 +16,6 @@
 #include <filesystem>
 #include <functional>
 #include <map>
-#include <optional>
 
 #include "tooluse/kinematics/robot_model.hpp"
 #include "tooluse/sim/world.hpp"

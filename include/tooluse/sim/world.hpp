@@ -111,6 +111,14 @@ class World {
   /// Steps for `seconds` of simulated time (rounded to whole steps).
   void run_for(double seconds) { step(static_cast<int>(std::lround(seconds / options_.physics_dt))); }
 
+  /// The name a body was added under ("" for objects that are not the world's bodies).
+  const std::string& body_name(const btCollisionObject* object) const {
+    static const std::string none;
+    for (std::size_t i = 0; i < bodies_.size(); ++i)
+      if (bodies_[i].get() == object) return names_[i];
+    return none;
+  }
+
   /// Called before every physics step, in the order added.
   void add_pre_step(std::function<void()> hook) { pre_step_.push_back(std::move(hook)); }
 
