@@ -65,8 +65,8 @@ inline TriangleMesh make_bowl(const BowlDimensions& d) {
 }
 
 /// The bowl as convex pieces, for simulators: one prism per wall segment (inner and outer wall
-/// between two angles) and the bottom slab. 16 segments stay within 1.6 mm of an 8 cm circle and
-/// collide several times faster than 48 (each piece near a link is a GJK query every step).
+/// between two angles) and the bottom slab. 16 segments stay within 1.6 mm of an 8 cm circle;
+/// each piece near a link is a GJK query every step, so fewer pieces collide faster.
 inline std::vector<Points3> bowl_convex_pieces(const BowlDimensions& d, int segments = 16) {
   d.check();
   if (segments < 8 || segments > 4096) throw Error("bowl pieces need 8 to 4096 segments");
