@@ -169,15 +169,8 @@ struct LinkPoint {
     Value<S, 3, context_dof<Ctx>> v;
     v.value = anchor.pose(ctx).world_p;
     const auto& ws = ctx.workspace();
-    v.J_value_q.setZero(3, ws.dof());
-    const auto& segments = ws.chain().segments();
-    for (int k = 0; k <= anchor.segment; ++k) {
-      const auto& w = ws.fk().world_axis[k];
-      if (segments[k].prismatic)
-        v.J_value_q.col(segments[k].variable) += w;
-      else
-        v.J_value_q.col(segments[k].variable) += w.cross(v.value - ws.fk().segments[k].world_p);
-    }
+    v.J_value_q.resize(3, ws.dof());
+    kinematics::linear_jacobian(ws.chain(), ws.fk(), anchor.segment, v.value, v.J_value_q);
     return v;
   }
   void check(const kinematics::Chain& c, const Parameters*) const { anchor.check(c); }
@@ -230,10 +223,8 @@ struct LinkRotation {
     RotationValue<S, context_dof<Ctx>> v;
     v.value = anchor.pose(ctx).world_R;
     const auto& ws = ctx.workspace();
-    v.J_omega_q.setZero(3, ws.dof());
-    const auto& segments = ws.chain().segments();
-    for (int k = 0; k <= anchor.segment; ++k)
-      if (!segments[k].prismatic) v.J_omega_q.col(segments[k].variable) += ws.fk().world_axis[k];
+    v.J_omega_q.resize(3, ws.dof());
+    kinematics::angular_jacobian(ws.chain(), ws.fk(), anchor.segment, v.J_omega_q);
     return v;
   }
   void check(const kinematics::Chain& c, const Parameters*) const { anchor.check(c); }

@@ -264,24 +264,42 @@ void forward_kinematics(const Chain& chain, const Eigen::MatrixBase<QDerived>& q
   data.tip.world_R = R * chain.last_T_tip().linear().cast<Scalar>();
 }
 
-/// Twist Jacobian of a point moving rigidly with segment `last_segment` (-1: the root, all zero):
-/// J.col(v) = Σ over segments k ≤ last_segment of variable v of [ω_k × (point − p_k); ω_k].
+/// Linear-velocity Jacobian (3 x N) of a point moving rigidly with segment `last_segment`
+/// (-1: the root, all zero): J.col(v) = Σ over segments k ≤ last_segment of variable v of
+/// ω_k × (point − p_k) for revolute joints, the axis for prismatic ones.
 template <class Scalar, int N, class JDerived>
-void point_jacobian(const Chain& chain, const ChainData<Scalar, N>& data, int last_segment,
-                    const Eigen::Matrix<Scalar, 3, 1>& world_p_point, const Eigen::MatrixBase<JDerived>& J_out) {
+void linear_jacobian(const Chain& chain, const ChainData<Scalar, N>& data, int last_segment,
+                     const Eigen::Matrix<Scalar, 3, 1>& world_p_point, const Eigen::MatrixBase<JDerived>& J_out) {
   auto& J = const_cast<Eigen::MatrixBase<JDerived>&>(J_out);
   J.setZero();
   const auto& segments = chain.segments();
   for (int k = 0; k <= last_segment; ++k) {
     const auto& w = data.world_axis[k];
-    const int v = segments[k].variable;
-    if (segments[k].prismatic) {
-      J.template block<3, 1>(0, v) += w;
-    } else {
-      J.template block<3, 1>(0, v) += w.cross(world_p_point - data.segments[k].world_p);
-      J.template block<3, 1>(3, v) += w;
-    }
+    if (segments[k].prismatic)
+      J.col(segments[k].variable) += w;
+    else
+      J.col(segments[k].variable) += w.cross(world_p_point - data.segments[k].world_p);
   }
+}
+
+/// Angular-velocity Jacobian (3 x N) of segment `last_segment`'s frame: Σ ω_k over revolute k.
+template <class Scalar, int N, class JDerived>
+void angular_jacobian(const Chain& chain, const ChainData<Scalar, N>& data, int last_segment,
+                      const Eigen::MatrixBase<JDerived>& J_out) {
+  auto& J = const_cast<Eigen::MatrixBase<JDerived>&>(J_out);
+  J.setZero();
+  const auto& segments = chain.segments();
+  for (int k = 0; k <= last_segment; ++k)
+    if (!segments[k].prismatic) J.col(segments[k].variable) += data.world_axis[k];
+}
+
+/// Twist Jacobian (6 x N: linear rows, then angular) of a point moving rigidly with a segment.
+template <class Scalar, int N, class JDerived>
+void point_jacobian(const Chain& chain, const ChainData<Scalar, N>& data, int last_segment,
+                    const Eigen::Matrix<Scalar, 3, 1>& world_p_point, const Eigen::MatrixBase<JDerived>& J_out) {
+  auto& J = const_cast<Eigen::MatrixBase<JDerived>&>(J_out);
+  linear_jacobian(chain, data, last_segment, world_p_point, J.template topRows<3>());
+  angular_jacobian(chain, data, last_segment, J.template bottomRows<3>());
 }
 
 /// FK and the tip's Jacobian in one call (data.tip, data.J_tip).
