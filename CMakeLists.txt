@@ -39,7 +39,7 @@ add_library(tooluse_fit INTERFACE)
 target_link_libraries(tooluse_fit INTERFACE tooluse_core Ceres::ceres)
 
 add_library(tooluse_perception INTERFACE)
-target_link_libraries(tooluse_perception INTERFACE tooluse_core ${TOOLUSE_PCL_TARGETS})
+target_link_libraries(tooluse_perception INTERFACE tooluse_fit nanoflann::nanoflann ${TOOLUSE_PCL_TARGETS})
 
 add_library(tooluse_kinematics INTERFACE)
 target_link_libraries(tooluse_kinematics INTERFACE tooluse_core urdfdom::urdfdom_model)

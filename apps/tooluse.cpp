@@ -1,14 +1,24 @@
 // The tooluse command-line program.
 //   tooluse fit CLOUD [--model auto|superellipsoid|superparaboloid|tapered|bent|closed] [--json]
 //                     [--surface OUT.ply] [--seed N]
+//   tooluse features tool CLOUD --task scrape|scoop|cut [--json] [--picture FILE.png]
+//   tooluse features container CLOUD [--query X Y Z] [--json] [--picture FILE.png]
+// CLOUD is a PLY, PCD or XYZ file in metres, or kitchen:NAME for a bundled procedural object
+// (scanned by the simulated depth camera, or sampled whole with --complete).
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
 #include <iostream>
 #include <map>
+#include <optional>
 
+#include "tooluse/geometry/kitchen.hpp"
+#include "tooluse/geometry/scanner.hpp"
+#include "tooluse/io/features_json.hpp"
+#include "tooluse/io/features_picture.hpp"
 #include "tooluse/io/fit_json.hpp"
 #include "tooluse/perception/cloud_io.hpp"
+#include "tooluse/perception/pipeline.hpp"
 #include "tooluse/superquadric/fit.hpp"
 #include "tooluse/superquadric/sampling.hpp"
 
@@ -59,6 +69,91 @@ int run_fit(const std::string& cloud_path, const std::string& model, bool json, 
   return 0;
 }
 
+/// A file, or kitchen:NAME: the bundled object seen by the depth camera from 0.5 m above and
+/// aside (or sampled whole).
+tooluse::Points3 read_cloud(const std::string& source, bool tool, bool complete) {
+  const std::string prefix = "kitchen:";
+  if (source.rfind(prefix, 0) != 0) return tooluse::load_point_cloud(source);
+  const std::string name = source.substr(prefix.size());
+  const tooluse::LabelledObject object = tool ? tooluse::kitchen_tool(name).object : tooluse::kitchen_container(name).object;
+  const tooluse::TriangleMesh mesh = object.mesh();
+  if (complete) return tooluse::sample_surface(mesh, 6000, 1);
+  const Eigen::Vector3d centre = 0.5 * (mesh.vertices.rowwise().maxCoeff() + mesh.vertices.rowwise().minCoeff());
+  const Eigen::Vector3d eye = centre + 0.5 * Eigen::Vector3d(tool ? 0.3 : -0.64, tool ? -0.4 : 0.0, tool ? 1.0 : 0.77).normalized();
+  return tooluse::scan_mesh(mesh, tooluse::look_at(eye, centre), tooluse::DepthCamera{}, 1).points;
+}
+
+void print_warnings(const std::vector<std::string>& warnings) {
+  for (const auto& w : warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+}
+
+template <class Perception>
+void print_json(nlohmann::json out, const Perception& r) {
+  out["points"] = r.cloud.input_points;
+  out["time_ms"] = r.time_ms;
+  out["warnings"] = r.warnings;
+  std::cout << out.dump(2) << '\n';
+}
+
+void print_point(const char* name, const tooluse::perception::Feature<Eigen::Vector3d>& f) {
+  std::printf("  %-15s %9.5f %9.5f %9.5f   (confidence %.2f, part %d)\n", name, f.value.x(), f.value.y(), f.value.z(), f.confidence, f.part);
+}
+
+int run_tool_features(const std::string& source, const std::string& task_name, bool json, const std::string& picture, bool complete) {
+  namespace p = tooluse::perception;
+  const tooluse::Task task = tooluse::parse_task(task_name);
+  const p::ToolPerception r = p::perceive_tool(read_cloud(source, true, complete), task);
+  print_warnings(r.warnings);
+  if (!picture.empty()) p::draw_tool_features(picture, r.model, r.features);
+  if (json) {
+    print_json(p::to_json(r.model, r.features), r);
+    return 0;
+  }
+  const auto& f = r.features;
+  std::printf("tool: %zu parts (%s), %s with part %d held by part %d: %s (score %.2f), %.1f ms\n", r.model.parts.size(),
+              r.segmentation.method.c_str(), task_name.c_str(), f.action_part, f.handle_part, f.usable ? "usable" : "not usable",
+              f.task_score, r.time_ms);
+  if (!f.usable) std::printf("  %s\n", f.reason.c_str());
+  print_point("grasp_point", f.grasp_point);
+  print_point("tip", f.tip);
+  print_point("heel", f.heel);
+  print_point("action_centre", f.action_centre);
+  print_point("major_axis", f.major_axis);
+  if (task == tooluse::Task::cut) {
+    print_point("blade_point", f.blade_point);
+    print_point("blade_direction", f.blade_direction);
+  }
+  const Eigen::Vector3d up = f.tool_T_task.value.linear().col(2);
+  std::printf("  %-15s %9.5f %9.5f %9.5f   (the task frame's up axis)\n", "task_up", up.x(), up.y(), up.z());
+  if (!picture.empty()) std::printf("  picture         %s\n", picture.c_str());
+  return 0;
+}
+
+int run_container_features(const std::string& source, const std::vector<double>& query, bool json, const std::string& picture,
+                           bool complete) {
+  namespace p = tooluse::perception;
+  const p::ContainerPerception r = p::perceive_container(read_cloud(source, false, complete));
+  print_warnings(r.warnings);
+  std::optional<Eigen::Vector3d> q;
+  if (query.size() == 3) q = Eigen::Vector3d(query[0], query[1], query[2]);
+  if (!picture.empty()) p::draw_container_features(picture, r.model, q);
+  if (json) {
+    print_json(p::to_json(r.model, q), r);
+    return 0;
+  }
+  const auto& m = r.model;
+  const Eigen::Vector3d a = m.rim.normal, c = m.rim.centre;
+  std::printf("container: rim %s of radius %.4f m (rms %.4f m, %.0f %% seen), depth %.4f m, %.1f ms\n",
+              m.rim.circle ? "circle" : "superellipse", m.rim.radius(), m.rim.rms, 100 * m.rim.coverage, m.depth, r.time_ms);
+  std::printf("  opening_axis    %9.5f %9.5f %9.5f\n  rim_centre      %9.5f %9.5f %9.5f\n", a.x(), a.y(), a.z(), c.x(), c.y(), c.z());
+  if (q) {
+    const Eigen::Vector3d e = p::edge_point(m, *q);
+    std::printf("  edge_point      %9.5f %9.5f %9.5f\n", e.x(), e.y(), e.z());
+  }
+  if (!picture.empty()) std::printf("  picture         %s\n", picture.c_str());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -77,9 +172,29 @@ int main(int argc, char** argv) {
   fit->add_option("--surface", surface, "write the fitted surface as a PLY mesh");
   fit->add_option("--seed", seed, "seed of the deterministic subsampling")->capture_default_str();
 
+  auto* features = app.add_subcommand("features", "perceive a tool's or a container's features from its cloud");
+  features->require_subcommand(1);
+  auto* tool = features->add_subcommand("tool", "grasp, tip, heel, action centre, blade and orientation for a task");
+  std::string task = "scrape", picture;
+  bool complete = false;
+  tool->add_option("CLOUD", cloud_path, "point cloud file (metres), or kitchen:NAME")->required();
+  tool->add_option("--task", task, "the task")->check(CLI::IsMember({"scrape", "scoop", "cut"}))->capture_default_str();
+  tool->add_flag("--json", json, "print the features as JSON");
+  tool->add_option("--picture", picture, "draw the cloud, the parts and the features (PNG)");
+  tool->add_flag("--complete", complete, "kitchen:NAME sampled whole instead of scanned");
+  auto* container = features->add_subcommand("container", "opening axis, rim, aperture centre, depth, edge point");
+  std::vector<double> query;
+  container->add_option("CLOUD", cloud_path, "point cloud file (metres), or kitchen:NAME")->required();
+  container->add_option("--query", query, "X Y Z: also give the rim point nearest this point")->expected(3);
+  container->add_flag("--json", json, "print the features as JSON");
+  container->add_option("--picture", picture, "draw the cloud and the features (PNG)");
+  container->add_flag("--complete", complete, "kitchen:NAME sampled whole instead of scanned");
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (fit->parsed()) return run_fit(cloud_path, model, json, surface, seed);
+    if (tool->parsed()) return run_tool_features(cloud_path, task, json, picture, complete);
+    if (container->parsed()) return run_container_features(cloud_path, query, json, picture, complete);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 1;

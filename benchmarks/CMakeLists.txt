@@ -18,3 +18,6 @@ target_include_directories(bench_control SYSTEM PRIVATE ${ALGLIB_INCLUDE_DIRS}/.
 add_executable(bench_sim sim.bench.cpp)
 target_link_libraries(bench_sim PRIVATE tooluse::sim tooluse::kinematics benchmark::benchmark tooluse_build_flags)
 target_include_directories(bench_sim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+
+add_executable(bench_perception perception.bench.cpp)
+target_link_libraries(bench_perception PRIVATE tooluse::perception tooluse::mesh benchmark::benchmark tooluse_build_flags)

@@ -17,6 +17,8 @@ macro(tooluse_find_dependencies)
     elseif(_tooluse_c STREQUAL "fit")
       _tooluse_find(Ceres 2.1)
     elseif(_tooluse_c STREQUAL "perception")
+      _tooluse_find(Ceres 2.1)
+      _tooluse_find(nanoflann 1.4)   # nearest neighbours for outlier removal and normals
       # VTK is not needed by the PCL modules tooluse uses; skipping it saves seconds and Qt flags.
       if(NOT DEFINED CMAKE_DISABLE_FIND_PACKAGE_VTK)
         set(CMAKE_DISABLE_FIND_PACKAGE_VTK ON)

@@ -18,7 +18,7 @@ packages=(
   build-essential cmake pkg-config lld
   libeigen3-dev libceres-dev liburdfdom-dev liburdfdom-headers-dev
   libpcl-dev libbullet-dev libbullet-extras-dev
-  catch2 libbenchmark-dev libcli11-dev nlohmann-json3-dev libstb-dev libassimp-dev
+  catch2 libbenchmark-dev libcli11-dev nlohmann-json3-dev libstb-dev libassimp-dev libnanoflann-dev
   liborocos-kdl-dev libalglib-dev   # peers measured by tests and benchmarks only
 )
 

@@ -24,6 +24,10 @@ tooluse_add_test(NAME test_superquadric_fit SOURCES superquadric/fit.test.cpp LI
 tooluse_add_test(NAME test_superquadric_recovery SOURCES superquadric/recovery.test.cpp LINK tooluse::fit)
 tooluse_add_test(NAME test_io SOURCES io/picture.test.cpp io/fit_json.test.cpp LINK tooluse::io tooluse::fit)
 tooluse_add_test(NAME test_perception_io SOURCES perception/cloud_io.test.cpp LINK tooluse::perception)
+tooluse_add_test(NAME test_perception_geometry SOURCES perception/geometry.test.cpp LINK tooluse::core)
+tooluse_add_test(NAME test_perception_tools SOURCES perception/tool_features.test.cpp LINK tooluse::perception)
+tooluse_add_test(NAME test_perception_containers SOURCES perception/container_features.test.cpp LINK tooluse::perception)
+tooluse_add_test(NAME test_perception_assets SOURCES perception/ycb.test.cpp LINK tooluse::perception tooluse::mesh ASSETS)
 
 # Kinematics against KDL (a test-only oracle) and the expression language against finite
 # differences and ceres::Jet.

@@ -66,3 +66,56 @@ TEST_CASE("tooluse fit fails clearly on bad input", "[cli][errors]") {
   CHECK(bad_model.exit_code != 0);
   CHECK(bad_model.out.find("cube") != std::string::npos);
 }
+
+TEST_CASE("tooluse features tool prints the features a skill needs", "[cli][perception]") {
+  const Run r = run("features tool kitchen:chef_knife --task cut --json --picture cli_knife.png");
+  INFO(r.out);
+  REQUIRE(r.exit_code == 0);
+  const nlohmann::json j = nlohmann::json::parse(r.out.substr(r.out.find('{')));
+  for (const char* key : {"grasp_point", "grasp_frame", "tip", "heel", "action_centre", "blade_point", "blade_direction",
+                          "major_axis", "action_part", "tool_T_task"})
+    CHECK(j.contains(key));
+  CHECK(j.at("usable") == true);
+  CHECK(j.at("tool_T_task").at("value").size() == 16);
+  // The procedural chef's knife lies along +x from its butt at 0 to its tip at 0.32 m.
+  const std::vector<double> tip = j.at("tip").at("value");
+  CHECK(tip[0] == Approx(0.32).margin(0.012));
+  std::ifstream png("cli_knife.png", std::ios::binary);
+  char magic[4] = {};
+  png.read(magic, 4);
+  CHECK(std::string(magic + 1, 3) == "PNG");
+  std::remove("cli_knife.png");
+  const Run spoon = run("features tool kitchen:spoon --task cut");
+  CHECK(spoon.exit_code == 0);
+  CHECK(spoon.out.find("not usable") != std::string::npos);
+}
+
+TEST_CASE("tooluse features container gives the rim and the edge point nearest a query", "[cli][perception]") {
+  const Run r = run("features container kitchen:bowl --complete --query 0.5 0 0.06 --json");
+  INFO(r.out);
+  REQUIRE(r.exit_code == 0);
+  const nlohmann::json j = nlohmann::json::parse(r.out.substr(r.out.find('{')));
+  CHECK(j.at("rim_radius").get<double>() == Approx(0.082).margin(0.003));
+  CHECK(j.at("depth").get<double>() == Approx(0.06).margin(0.003));
+  const std::vector<double> edge = j.at("edge_point");
+  CHECK(edge[0] == Approx(0.082).margin(0.003));
+  CHECK(std::abs(edge[1]) < 0.003);
+  for (const char* key : {"opening_axis", "rim_centre", "rim"}) CHECK(j.contains(key));
+}
+
+TEST_CASE("tooluse features fails clearly on bad input", "[cli][perception][errors]") {
+  const Run unknown = run("features tool kitchen:spork --task scoop");
+  CHECK(unknown.exit_code == 1);
+  CHECK(unknown.out.find("unknown procedural tool 'spork'") != std::string::npos);
+  const Run bad_task = run("features tool kitchen:spoon --task stir");
+  CHECK(bad_task.exit_code != 0);
+  CHECK(bad_task.out.find("stir") != std::string::npos);
+  std::ofstream flat("cli_flat.xyz");
+  for (int i = 0; i < 40; ++i)
+    for (int k = 0; k < 40; ++k) flat << i * 0.005 << ' ' << k * 0.005 << " 0\n";
+  flat.close();
+  const Run plate = run("features container cli_flat.xyz");
+  CHECK(plate.exit_code == 1);
+  CHECK(plate.out.find("holds nothing") != std::string::npos);
+  std::remove("cli_flat.xyz");
+}

@@ -17,6 +17,19 @@ inline Points3 to_points(const std::vector<Vector3>& points) {
   return out;
 }
 
+/// The point sets one after the other.
+inline Points3 concatenate(const std::vector<Points3>& sets) {
+  Eigen::Index total = 0;
+  for (const auto& p : sets) total += p.cols();
+  Points3 out(3, total);
+  Eigen::Index at = 0;
+  for (const auto& p : sets) {
+    out.middleCols(at, p.cols()) = p;
+    at += p.cols();
+  }
+  return out;
+}
+
 /// Throws tooluse::Error naming `what` when the cloud is empty or holds a NaN or infinity.
 inline void require_finite_points(const Eigen::Ref<const Points3>& points, const char* what) {
   if (points.cols() == 0) throw Error(std::string(what) + " is empty");

@@ -38,12 +38,14 @@ class Picture {
     pixels_per_metre_ = 0.95 * std::min(width, height) / (2.0 * radius);
   }
 
-  void draw_points(const Points3& points, Rgb colour, int radius_px = 2) {
+  /// Discs at the points; `on_top` draws them over everything drawn so far (markers).
+  void draw_points(const Points3& points, Rgb colour, int radius_px = 2, bool on_top = false) {
     for (Eigen::Index i = 0; i < points.cols(); ++i) {
       const Eigen::Vector3d c = project(points.col(i));
+      const double depth = on_top ? -std::numeric_limits<double>::infinity() : c.z() - 1e-6;
       for (int dy = -radius_px; dy <= radius_px; ++dy)
         for (int dx = -radius_px; dx <= radius_px; ++dx)
-          if (dx * dx + dy * dy <= radius_px * radius_px) plot(static_cast<int>(c.x()) + dx, static_cast<int>(c.y()) + dy, c.z() - 1e-6, colour);
+          if (dx * dx + dy * dy <= radius_px * radius_px) plot(static_cast<int>(c.x()) + dx, static_cast<int>(c.y()) + dy, depth, colour, on_top);
     }
   }
 
@@ -80,10 +82,10 @@ class Picture {
     const Eigen::Vector3d c = camera_R_world_ * (world_p - centre_);
     return {0.5 * width_ + pixels_per_metre_ * c.x(), 0.5 * height_ - pixels_per_metre_ * c.y(), c.z()};
   }
-  void plot(int x, int y, double depth, Rgb colour) {
+  void plot(int x, int y, double depth, Rgb colour, bool always = false) {
     if (x < 0 || y < 0 || x >= width_ || y >= height_) return;
     const std::size_t i = static_cast<std::size_t>(y * width_ + x);
-    if (depth >= depth_[i]) return;
+    if (depth >= depth_[i] && !always) return;
     depth_[i] = depth;
     for (int k = 0; k < 3; ++k) pixels_[3 * i + static_cast<std::size_t>(k)] = colour[static_cast<std::size_t>(k)];
   }

@@ -1,0 +1,168 @@
+#pragma once
+// How much a surface holds when it is turned so that `up` points up: the points' highest surface
+// is rasterised into a height field across `up`, and water is poured in and let run off the edges
+// (priority flood). A bowl, a spoon and a mug hold water opening up and nothing upside down; a
+// flat blade holds only its noise. This one measure finds a container's opening, a scoop's bowl
+// and the "creative" use of a mug as a scoop, on complete and on partial clouds.
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <queue>
+#include <vector>
+
+#include "tooluse/core/error.hpp"
+#include "tooluse/geometry/points.hpp"
+
+namespace tooluse::perception {
+
+struct Cavity {
+  Vector3 up = Vector3::UnitZ();
+  double volume = 0;      ///< cubic metres held
+  double max_depth = 0;   ///< deepest water (metres)
+  double wet_area = 0;    ///< square metres under water deeper than a third of the deepest
+  double footprint = 0;   ///< square metres of cells with points
+  double spill_height = 0;  ///< the water level at the deepest point, along `up` from the origin
+  Vector3 deepest = Vector3::Zero();  ///< the surface point under the deepest water
+};
+
+/// `cell` is the raster size (a few times the point spacing). Cells without points inside the
+/// surface's outline hold water down to the lowest point seen: a hole in a partial scan does not
+/// drain a bowl, only an open edge does.
+inline Cavity cavity_along(const Eigen::Ref<const Points3>& points, const Vector3& up_direction, double cell) {
+  require_finite_points(points, "cloud for the cavity");
+  if (!(cell > 0) || !std::isfinite(cell)) throw Error("cavity raster cell must be positive");
+  if (!(up_direction.norm() > 0) || !up_direction.allFinite()) throw Error("cavity direction must be a non-zero vector");
+  Cavity out;
+  out.up = up_direction.normalized();
+  const Vector3 e1 = out.up.unitOrthogonal(), e2 = out.up.cross(e1);
+  Eigen::Matrix<double, 3, 3> R;
+  R.row(0) = e1.transpose();
+  R.row(1) = e2.transpose();
+  R.row(2) = out.up.transpose();
+  const Points3 local = R * points;
+  const Eigen::Vector3d lo = local.rowwise().minCoeff(), hi = local.rowwise().maxCoeff();
+  const double span = std::max(hi.x() - lo.x(), hi.y() - lo.y());
+  const double size = std::max(cell, span / 400.0);  // at most 400 x 400 cells
+  const int nx = static_cast<int>(std::floor((hi.x() - lo.x()) / size)) + 5;  // two empty cells of margin each side
+  const int ny = static_cast<int>(std::floor((hi.y() - lo.y()) / size)) + 5;
+  constexpr double kEmpty = -std::numeric_limits<double>::infinity();
+  std::vector<double> raw(static_cast<std::size_t>(nx * ny), kEmpty);
+  std::vector<int> raw_point(static_cast<std::size_t>(nx * ny), -1);
+  for (Eigen::Index i = 0; i < local.cols(); ++i) {
+    const int x = static_cast<int>(std::floor((local(0, i) - lo.x()) / size)) + 2;
+    const int y = static_cast<int>(std::floor((local(1, i) - lo.y()) / size)) + 2;
+    const std::size_t c = static_cast<std::size_t>(y * nx + x);
+    if (local(2, i) > raw[c]) {
+      raw[c] = local(2, i);
+      raw_point[c] = static_cast<int>(i);
+    }
+  }
+  // The top surface of a sparse cloud has gaps through which the underside shows; a 3 x 3
+  // maximum closes gaps of one cell (and costs a cell of the cavity's width).
+  std::vector<double> top(raw.size(), kEmpty);
+  std::vector<int> top_point(raw.size(), -1);
+  for (int y = 1; y + 1 < ny; ++y)
+    for (int x = 1; x + 1 < nx; ++x)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const std::size_t from = static_cast<std::size_t>((y + dy) * nx + x + dx), to = static_cast<std::size_t>(y * nx + x);
+          if (raw[from] > top[to]) {
+            top[to] = raw[from];
+            top_point[to] = raw_point[from];
+          }
+        }
+  // Priority flood from the border: a cell's water level is the lowest rim over which water
+  // from it could escape. Empty cells are at -inf: water runs through them when they connect to
+  // the border, and fills them when they are enclosed.
+  std::vector<double> level(top.size(), std::numeric_limits<double>::infinity());
+  std::vector<char> done(top.size(), 0);
+  using Item = std::pair<double, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
+  for (int y = 0; y < ny; ++y)
+    for (int x = 0; x < nx; ++x)
+      if (x == 0 || y == 0 || x == nx - 1 || y == ny - 1) {
+        const int c = y * nx + x;
+        level[static_cast<std::size_t>(c)] = top[static_cast<std::size_t>(c)];
+        done[static_cast<std::size_t>(c)] = 1;
+        queue.push({top[static_cast<std::size_t>(c)], c});
+      }
+  while (!queue.empty()) {
+    const auto [water, c] = queue.top();
+    queue.pop();
+    const int x = c % nx, y = c / nx;
+    const int neighbours[4][2] = {{x + 1, y}, {x - 1, y}, {x, y + 1}, {x, y - 1}};
+    for (const auto& n : neighbours) {
+      if (n[0] < 0 || n[1] < 0 || n[0] >= nx || n[1] >= ny) continue;
+      const std::size_t m = static_cast<std::size_t>(n[1] * nx + n[0]);
+      if (done[m]) continue;
+      done[m] = 1;
+      level[m] = std::max(water, top[m]);
+      queue.push({level[m], static_cast<int>(m)});
+    }
+  }
+  const double floor = lo.z();
+  double deepest = 0;
+  std::vector<double> depth(top.size(), 0.0);
+  for (std::size_t c = 0; c < top.size(); ++c) {
+    if (raw_point[c] >= 0) out.footprint += size * size;
+    if (!std::isfinite(level[c])) continue;
+    depth[c] = level[c] - std::max(top[c], floor);
+    if (!(depth[c] > 0)) continue;
+    out.volume += depth[c] * size * size;
+    if (depth[c] > deepest && top_point[c] >= 0) {
+      deepest = depth[c];
+      out.spill_height = level[c];
+      out.deepest = points.col(top_point[c]);
+    }
+  }
+  out.max_depth = deepest;
+  for (double d : depth)
+    if (d > deepest / 3) out.wet_area += size * size;
+  return out;
+}
+
+/// The turn in which the cloud holds the most: the best of `candidates` (and their opposites),
+/// then a local search of a few degrees around it. `candidates` are directions, one per column.
+inline Cavity deepest_opening(const Eigen::Ref<const Points3>& points, const Eigen::Ref<const Points3>& candidates, double cell) {
+  Cavity best;
+  best.volume = -1;
+  for (Eigen::Index k = 0; k < candidates.cols(); ++k)
+    for (double sign : {1.0, -1.0}) {
+      const Cavity c = cavity_along(points, sign * candidates.col(k), cell);
+      if (c.volume > best.volume) best = c;
+    }
+  for (double degrees : {12.0, 6.0, 3.0}) {
+    bool moved = true;
+    for (int round = 0; moved && round < 4; ++round) {
+      moved = false;
+      const Vector3 t1 = best.up.unitOrthogonal(), t2 = best.up.cross(t1);
+      const double a = degrees * 3.14159265358979323846 / 180.0;
+      for (const Vector3& t : {t1, Vector3(-t1), t2, Vector3(-t2)}) {
+        const Cavity c = cavity_along(points, std::cos(a) * best.up + std::sin(a) * t, cell);
+        if (c.volume > best.volume * (1 + 1e-9)) {
+          best = c;
+          moved = true;
+        }
+      }
+    }
+  }
+  best.volume = std::max(best.volume, 0.0);
+  return best;
+}
+
+/// The 13 directions through a cube's faces, edges and corners (their opposites are implied).
+inline Points3 cube_directions() {
+  Points3 d(3, 13);
+  int k = 0;
+  for (int x = -1; x <= 1; ++x)
+    for (int y = -1; y <= 1; ++y)
+      for (int z = -1; z <= 1; ++z) {
+        const Vector3 v(x, y, z);
+        if (v.isZero() || x < 0 || (x == 0 && y < 0) || (x == 0 && y == 0 && z < 0)) continue;
+        d.col(k++) = v.normalized();
+      }
+  return d;
+}
+
+}  // namespace tooluse::perception

@@ -1,0 +1,190 @@
+#pragma once
+// Cleaning a raw cloud before anything is fitted to it: a scale sanity check (clouds in
+// millimetres, or ten times off), a voxel grid (PCL), statistical outlier removal and normals on
+// the voxels (nearest neighbours by nanoflann).
+// Sizes default to fractions of the cloud's extent, so a mis-scaled cloud is processed in its own
+// units and flagged rather than ground to dust by a voxel size meant for metres.
+#include <nanoflann.hpp>
+#include <pcl/filters/voxel_grid.h>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "tooluse/core/error.hpp"
+#include "tooluse/geometry/points.hpp"
+
+namespace tooluse::perception {
+
+struct PreprocessOptions {
+  double voxel_size = 0;                 ///< metres; 0: the extent's diagonal / voxels_per_diagonal
+  double voxels_per_diagonal = 90;
+  bool remove_outliers = true;
+  int outlier_neighbours = 12;
+  double outlier_std_ratio = 2.5;
+  int normal_neighbours = 12;
+  std::optional<Vector3> viewpoint;      ///< orient normals towards it (single-view scans)
+  int min_points = 30;                   ///< fewer than this after cleaning is an error
+};
+
+struct PreparedCloud {
+  Points3 points;   ///< cleaned and voxelised
+  Points3 normals;  ///< unit, oriented outwards (or towards the viewpoint)
+  double voxel_size = 0;
+  double diagonal = 0;  ///< of the input's bounding box, after outlier removal
+  Eigen::Index input_points = 0, outliers_removed = 0;
+  std::vector<std::string> warnings;
+};
+
+/// Everyday objects handled by a robot are 1 cm to 1.5 m across. Returns a warning for clouds
+/// that look like millimetres or are off by ten; throws for sizes no unit mistake explains.
+inline std::optional<std::string> scale_warning(double diagonal) {
+  if (!(diagonal > 0) || !std::isfinite(diagonal)) throw Error("cloud has no extent: all its points coincide");
+  if (diagonal > 1e4 || diagonal < 1e-5) throw Error("cloud is " + std::to_string(diagonal) + " across: no unit explains that size");
+  if (diagonal > 5.0 && diagonal / 1000.0 < 1.5)
+    return "cloud is " + std::to_string(diagonal) + " across: it looks like millimetres (scale it by 0.001)";
+  if (diagonal > 1.5) return "cloud is " + std::to_string(diagonal) + " m across: larger than a kitchen object; is it 10x off?";
+  if (diagonal < 0.01) return "cloud is " + std::to_string(diagonal) + " m across: smaller than a kitchen object; is it 10x off?";
+  return std::nullopt;
+}
+
+/// The k nearest neighbours of every point of a cloud (itself first), by nanoflann.
+class Neighbours {
+ public:
+  Neighbours(const Points3& points, int k) : k_(k), index_(static_cast<std::size_t>(points.cols() * k)), distance_(index_.size()) {
+    using Tree = nanoflann::KDTreeEigenMatrixAdaptor<Points3, 3, nanoflann::metric_L2_Simple, false>;
+    const Tree tree(3, std::cref(points), 10);
+    for (Eigen::Index i = 0; i < points.cols(); ++i) {
+      const Vector3 q = points.col(i);
+      nanoflann::KNNResultSet<double, Eigen::Index> result(static_cast<std::size_t>(k));
+      result.init(&index_[static_cast<std::size_t>(i * k)], &distance_[static_cast<std::size_t>(i * k)]);
+      tree.index->findNeighbors(result, q.data(), nanoflann::SearchParams());
+    }
+  }
+  int count() const { return k_; }
+  Eigen::Index index(Eigen::Index point, int j) const { return index_[static_cast<std::size_t>(point * k_ + j)]; }
+  double squared_distance(Eigen::Index point, int j) const { return distance_[static_cast<std::size_t>(point * k_ + j)]; }
+
+ private:
+  int k_;
+  std::vector<Eigen::Index> index_;
+  std::vector<double> distance_;
+};
+
+namespace detail {
+inline pcl::PointCloud<pcl::PointXYZ>::Ptr to_pcl(const Eigen::Ref<const Points3>& points) {
+  auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+  cloud->resize(static_cast<std::size_t>(points.cols()));
+  for (Eigen::Index i = 0; i < points.cols(); ++i)
+    (*cloud)[static_cast<std::size_t>(i)] = pcl::PointXYZ(static_cast<float>(points(0, i)), static_cast<float>(points(1, i)),
+                                                          static_cast<float>(points(2, i)));
+  return cloud;
+}
+inline double diagonal_of(const Eigen::Ref<const Points3>& points) {
+  return (points.rowwise().maxCoeff() - points.rowwise().minCoeff()).norm();
+}
+}  // namespace detail
+
+/// Robust size of a cloud: the diagonal of the box between the 0.5th and 99.5th percentiles of
+/// each coordinate, so a few far outliers do not set the scale.
+inline double robust_diagonal(const Eigen::Ref<const Points3>& points) {
+  Vector3 span;
+  for (int k = 0; k < 3; ++k) {
+    const Eigen::VectorXd row = points.row(k).transpose();
+    std::vector<double> v(row.data(), row.data() + row.size());
+    std::sort(v.begin(), v.end());
+    const std::size_t m = v.size() - 1, cut = static_cast<std::size_t>(0.005 * static_cast<double>(m));
+    span(k) = v[m - cut] - v[cut];
+  }
+  return span.norm();
+}
+
+inline PreparedCloud preprocess(const Eigen::Ref<const Points3>& raw, const PreprocessOptions& options = {}) {
+  require_finite_points(raw, "cloud");
+  if (raw.cols() < options.min_points)
+    throw Error("cloud has " + std::to_string(raw.cols()) + " points; at least " + std::to_string(options.min_points) + " are needed");
+  PreparedCloud out;
+  out.input_points = raw.cols();
+  // Work relative to the cloud's centre: PCL stores floats, and absolute coordinates far from the
+  // origin would cost precision.
+  const Vector3 offset = 0.5 * (raw.rowwise().maxCoeff() + raw.rowwise().minCoeff());
+  const Points3 centred = raw.colwise() - offset;
+  out.diagonal = robust_diagonal(centred);
+  if (auto w = scale_warning(out.diagonal)) out.warnings.push_back(*w);
+  out.voxel_size = options.voxel_size > 0 ? options.voxel_size : out.diagonal / options.voxels_per_diagonal;
+
+  pcl::VoxelGrid<pcl::PointXYZ> grid;
+  grid.setInputCloud(detail::to_pcl(centred));
+  const float leaf = static_cast<float>(out.voxel_size);
+  grid.setLeafSize(leaf, leaf, leaf);
+  pcl::PointCloud<pcl::PointXYZ> voxels;
+  grid.filter(voxels);
+  Points3 points(3, static_cast<Eigen::Index>(voxels.size()));
+  for (std::size_t i = 0; i < voxels.size(); ++i) points.col(static_cast<Eigen::Index>(i)) = voxels[i].getVector3fMap().cast<double>();
+  if (points.cols() < options.min_points)
+    throw Error("cloud has only " + std::to_string(points.cols()) + " voxels of " + std::to_string(out.voxel_size) +
+                " (too small or too sparse for its size)");
+
+  // Statistical outlier removal on the voxels: a voxel whose mean distance to its neighbours is
+  // far above the cloud's typical one is a stray.
+  const int k = std::min<int>(options.normal_neighbours, static_cast<int>(points.cols()) - 1);
+  if (options.remove_outliers) {
+    const int m = std::min<int>(options.outlier_neighbours, static_cast<int>(points.cols()) - 1);
+    const Neighbours near(points, m + 1);
+    Eigen::VectorXd mean_distance(points.cols());
+    for (Eigen::Index i = 0; i < points.cols(); ++i) {
+      double sum = 0;
+      for (int j = 1; j <= m; ++j) sum += std::sqrt(near.squared_distance(i, j));
+      mean_distance(i) = sum / m;
+    }
+    const double mu = mean_distance.mean();
+    const double sigma = std::sqrt((mean_distance.array() - mu).square().mean());
+    std::vector<Eigen::Index> kept;
+    for (Eigen::Index i = 0; i < points.cols(); ++i)
+      if (mean_distance(i) <= mu + options.outlier_std_ratio * sigma) kept.push_back(i);
+    out.outliers_removed = points.cols() - static_cast<Eigen::Index>(kept.size());
+    Points3 clean(3, static_cast<Eigen::Index>(kept.size()));
+    for (std::size_t j = 0; j < kept.size(); ++j) clean.col(static_cast<Eigen::Index>(j)) = points.col(kept[j]);
+    points = std::move(clean);
+    if (points.cols() < options.min_points) throw Error("cloud has too few points left after outlier removal");
+  }
+
+  // Normals from the nearest neighbours; oriented away from the centre of a neighbourhood twice
+  // as wide (which sits inside thin plates and convex pieces), from the cloud's centroid where
+  // that is flat, or towards the viewpoint when one is given.
+  const Neighbours near(points, std::min<int>(2 * k + 1, static_cast<int>(points.cols())));
+  const Vector3 centroid = points.rowwise().mean();
+  out.normals.resize(3, points.cols());
+  for (Eigen::Index i = 0; i < points.cols(); ++i) {
+    Vector3 mean = Vector3::Zero(), wide = Vector3::Zero();
+    for (int j = 0; j <= k; ++j) mean += points.col(near.index(i, j));
+    mean /= (k + 1);
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    for (int j = 0; j <= k; ++j) {
+      const Vector3 d = points.col(near.index(i, j)) - mean;
+      cov += d * d.transpose();
+    }
+    for (int j = 0; j < near.count(); ++j) wide += points.col(near.index(i, j));
+    wide /= near.count();
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+    Vector3 normal = eig.eigenvectors().col(0);
+    if (!normal.allFinite()) normal = Vector3::UnitZ();
+    const Vector3 p = points.col(i);
+    double side;
+    if (options.viewpoint) {
+      side = normal.dot(*options.viewpoint - offset - p);
+    } else {
+      side = normal.dot(p - wide);
+      if (std::abs(side) < 0.05 * out.voxel_size) side = normal.dot(p - centroid);
+    }
+    out.normals.col(i) = side < 0 ? Vector3(-normal) : normal;
+  }
+  out.points = points.colwise() + offset;
+  return out;
+}
+
+}  // namespace tooluse::perception

@@ -1,0 +1,378 @@
+#pragma once
+// ToolModel (the segmented tool: parts, their superquadrics, what each part looks fit for) and
+// the tool's features for a task: which part is held and which acts, grasp point and frame, tip,
+// heel, action centre, blade, major axis, and the orientation to hold it in.
+//
+// Which part acts is decided from geometry alone, the same way for every tool: a part that holds
+// water when turned some way is a scoop (a spoon's bowl, a ladle's, a mug's body), a wide flat
+// part scrapes, a long flat part has a blade; the handle is long and round rather than flat.
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "tooluse/core/task.hpp"
+#include "tooluse/geometry/pca.hpp"
+#include "tooluse/perception/cavity.hpp"
+#include "tooluse/perception/slicing.hpp"
+#include "tooluse/superquadric/fit.hpp"
+
+namespace tooluse::perception {
+
+/// A value with how sure perception is of it (0..1) and the part it came from (−1: the whole tool).
+template <class T>
+struct Feature {
+  T value{};
+  double confidence = 0;
+  int part = -1;
+};
+
+struct ToolPart {
+  std::vector<int> points;      ///< indices into ToolModel::points
+  PrincipalAxes axes;           ///< of the part's points
+  Vector3 extent = Vector3::Zero();      ///< ranges along the axes (longest first)
+  Vector3 box_centre = Vector3::Zero();  ///< centre of those ranges, cloud frame
+  superquadric::SuperquadricModel shape;
+  double fit_rms = 0, fit_inliers = 0;
+  Cavity cavity;  ///< the turn in which the part holds the most
+  double handle_score = 0, scrape_score = 0, scoop_score = 0, cut_score = 0;
+  double task_score(Task t) const { return t == Task::scrape ? scrape_score : t == Task::scoop ? scoop_score : cut_score; }
+};
+
+struct ToolModel {
+  Points3 points;                 ///< the prepared cloud, cloud frame (metres)
+  Labels labels;                  ///< part of every point
+  std::vector<ToolPart> parts;
+  Eigen::MatrixXi adjacency;      ///< 1 where two parts touch
+  PrincipalAxes axes;             ///< of the whole tool
+  double voxel_size = 0, diagonal = 0;
+  std::string segmentation;       ///< which method produced the labels
+  std::vector<std::string> warnings;
+};
+
+struct ToolModelOptions {
+  superquadric::FitOptions part_fit{.model = superquadric::ModelChoice::superellipsoid, .max_explore_points = 100,
+                                    .max_final_points = 400};
+  double cavity_cell_voxels = 1.0;
+};
+
+namespace detail {
+inline double clamp01(double x) { return std::clamp(x, 0.0, 1.0); }
+
+inline void describe_part(ToolPart& part, const Points3& points, double voxel, const ToolModelOptions& options) {
+  Points3 own(3, static_cast<Eigen::Index>(part.points.size()));
+  for (std::size_t k = 0; k < part.points.size(); ++k) own.col(static_cast<Eigen::Index>(k)) = points.col(part.points[k]);
+  part.axes = principal_axes(own);
+  const Points3 local = part.axes.axes.transpose() * (own.colwise() - part.axes.centroid);
+  // Ranges between the 1st and 99th percentiles: a few stray points of a neighbouring part do
+  // not make a blade thick.
+  Vector3 lo, hi;
+  for (int k = 0; k < 3; ++k) {
+    const Eigen::VectorXd row = local.row(k).transpose();
+    std::vector<double> v(row.data(), row.data() + row.size());
+    std::sort(v.begin(), v.end());
+    const std::size_t m = v.size() - 1;
+    lo(k) = v[static_cast<std::size_t>(0.01 * static_cast<double>(m))];
+    hi(k) = v[m - static_cast<std::size_t>(0.01 * static_cast<double>(m))];
+  }
+  part.extent = hi - lo;
+  part.box_centre = part.axes.centroid + part.axes.axes * (0.5 * (lo + hi));
+  try {
+    const auto fit = superquadric::fit(own, options.part_fit);
+    part.shape = fit.model;
+    part.fit_rms = fit.residuals.rms_radial;
+    part.fit_inliers = fit.residuals.inlier_ratio;
+  } catch (const Error&) {  // a part too flat or thin to fit: its box stands in
+    part.shape.world_T_shape = Eigen::Isometry3d::Identity();
+    part.shape.world_T_shape.linear() = part.axes.axes;
+    part.shape.world_T_shape.translation() = part.box_centre;
+    part.shape.scale = (0.5 * part.extent).cwiseMax(1e-4);
+    part.shape.e1 = part.shape.e2 = 0.1;
+  }
+  part.cavity = deepest_opening(own, part.axes.axes, options.cavity_cell_voxels * voxel);
+  const double width = std::max(part.extent(1), 1e-9);
+  const double elongation = part.extent(0) / width, roundness = part.extent(2) / width;
+  part.handle_score = std::min(elongation, 6.0) / 6.0 + roundness;
+  // A cavity deeper than a tenth of the part's width makes a full spoon (a real table spoon's
+  // bowl is 3 to 8 mm deep).
+  // A narrow well (a gap between sparse points seen end-on) is not a bowl: the water must cover
+  // a fourteenth of the part's outline (a shallow spoon's bowl covers a tenth, a well a twentieth).
+  const bool bowl = part.cavity.max_depth > voxel && part.cavity.wet_area > 0.07 * part.cavity.footprint;
+  part.scoop_score = bowl ? clamp01(part.cavity.max_depth / (0.1 * width)) : 0.0;
+  part.scrape_score = (1.0 - clamp01(roundness / 0.25)) * clamp01(width / 0.03);
+  part.cut_score = (1.0 - clamp01((roundness - 0.1) / 0.4)) * clamp01((elongation - 1.5) / 1.5);
+}
+}  // namespace detail
+
+/// Builds the model from a cloud and part labels (from segment_parts, or given).
+inline ToolModel build_tool_model(const Points3& points, Labels labels, double voxel_size, const ToolModelOptions& options = {}) {
+  require_finite_points(points, "tool cloud");
+  if (static_cast<Eigen::Index>(labels.size()) != points.cols()) throw Error("tool labels must have one entry per point");
+  if (!(voxel_size > 0)) throw Error("tool model needs the cloud's voxel size");
+  ToolModel model;
+  model.points = points;
+  model.voxel_size = voxel_size;
+  model.diagonal = (points.rowwise().maxCoeff() - points.rowwise().minCoeff()).norm();
+  model.axes = principal_axes(points);
+  int parts = 0;
+  for (int l : labels) {
+    if (l < 0) throw Error("tool labels must not be negative");
+    parts = std::max(parts, l + 1);
+  }
+  model.parts.resize(static_cast<std::size_t>(parts));
+  for (std::size_t i = 0; i < labels.size(); ++i) model.parts[static_cast<std::size_t>(labels[i])].points.push_back(static_cast<int>(i));
+  for (const auto& p : model.parts)
+    if (p.points.size() < 4) throw Error("every tool part needs at least 4 points (labels must be 0..k-1 without gaps)");
+  model.labels = std::move(labels);
+  for (auto& p : model.parts) detail::describe_part(p, model.points, voxel_size, options);
+  // Parts touch when points of both share a cell of 2.5 voxels (or neighbouring cells).
+  model.adjacency = Eigen::MatrixXi::Zero(parts, parts);
+  const double cell = 2.5 * voxel_size;
+  std::map<std::array<long, 3>, std::vector<int>> grid;
+  for (Eigen::Index i = 0; i < points.cols(); ++i) {
+    const std::array<long, 3> key{static_cast<long>(std::floor(points(0, i) / cell)), static_cast<long>(std::floor(points(1, i) / cell)),
+                                  static_cast<long>(std::floor(points(2, i) / cell))};
+    auto& here = grid[key];
+    const int l = model.labels[static_cast<std::size_t>(i)];
+    if (std::find(here.begin(), here.end(), l) == here.end()) here.push_back(l);
+  }
+  for (const auto& [key, here] : grid)
+    for (long dx = -1; dx <= 1; ++dx)
+      for (long dy = -1; dy <= 1; ++dy)
+        for (long dz = -1; dz <= 1; ++dz) {
+          const auto it = grid.find({key[0] + dx, key[1] + dy, key[2] + dz});
+          if (it == grid.end()) continue;
+          for (int a : here)
+            for (int b : it->second)
+              if (a != b) model.adjacency(a, b) = 1;
+        }
+  if (parts == 1) model.warnings.push_back("the tool was not split into parts: handle and head are guessed from its thinner end");
+  return model;
+}
+
+/// Where the tool is held and what does the work, for one task. Points and directions are in the
+/// cloud's frame, metres.
+struct ToolFeatures {
+  Task task = Task::scrape;
+  bool usable = false;
+  std::string reason;                   ///< why it is not usable (or empty)
+  int handle_part = -1, action_part = -1;
+  double task_score = 0;                ///< how fit the action part looks for the task (0..1)
+  Feature<Vector3> grasp_point;
+  Feature<Eigen::Isometry3d> grasp_frame;  ///< z along the handle towards the head
+  Feature<Vector3> tip, heel, action_centre;
+  Feature<Vector3> major_axis;          ///< unit, from the handle towards the head
+  Feature<Vector3> blade_point, blade_direction;  ///< cut only: the edge's middle, along it towards the tip
+  Feature<Vector3> edge_down;           ///< cut only: from the spine towards the edge
+  Feature<Vector3> face_normal;         ///< scrape: the flat face's normal
+  Feature<Vector3> scoop_up;            ///< scoop: the opening of the bowl
+  /// The task frame in the cloud frame: z is the direction to point up in the world while doing the
+  /// task (the bowl's opening, the blade's spine, the face's normal), x along the tool towards its
+  /// head, the origin at the point that does the work.
+  Feature<Eigen::Isometry3d> tool_T_task;
+};
+
+struct ToolFeatureOptions {
+  double min_task_score = 0.3;  ///< below this the tool is reported unusable for the task
+  double band_voxels = 1.0;     ///< thickness of the end bands that give tip and heel
+};
+
+namespace detail {
+/// The centroid of the points near the part's far end along `direction`, within `band` of the
+/// extreme. Stray points of another part beyond the end are skipped: among the outermost 2 % of
+/// the points, the extreme is taken below the last gap wider than `gap`.
+inline Vector3 band_centroid(const ToolModel& model, const ToolPart& part, const Vector3& direction, double band, double gap,
+                             int* count) {
+  std::vector<double> t;
+  t.reserve(part.points.size());
+  for (int i : part.points) t.push_back(direction.dot(model.points.col(i)));
+  std::vector<double> sorted = t;
+  std::sort(sorted.begin(), sorted.end(), std::greater<>());
+  const std::size_t outer = std::max<std::size_t>(2, sorted.size() / 50);
+  double extreme = sorted.front();
+  for (std::size_t j = 0; j + 1 < std::min(outer, sorted.size()); ++j)
+    if (sorted[j] - sorted[j + 1] > gap) extreme = sorted[j + 1];
+  Vector3 sum = Vector3::Zero();
+  int n = 0;
+  for (std::size_t j = 0; j < t.size(); ++j)
+    if (t[j] <= extreme && t[j] >= extreme - band) {
+      sum += model.points.col(part.points[j]);
+      ++n;
+    }
+  if (count != nullptr) *count = n;
+  return sum / std::max(n, 1);
+}
+inline Eigen::Isometry3d frame_from(const Vector3& origin, const Vector3& z_axis, const Vector3& x_hint) {
+  const Vector3 z = z_axis.normalized();
+  Vector3 x = x_hint - x_hint.dot(z) * z;
+  if (x.norm() < 1e-9) x = z.unitOrthogonal();
+  x.normalize();
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() << x, z.cross(x), z;
+  T.translation() = origin;
+  return T;
+}
+}  // namespace detail
+
+inline ToolFeatures tool_features(const ToolModel& model, Task task, const ToolFeatureOptions& options = {}) {
+  if (model.parts.empty()) throw Error("tool model has no parts");
+  ToolFeatures f;
+  f.task = task;
+  const int parts = static_cast<int>(model.parts.size());
+  // A blade is about as wide as its handle or wider (a spoon's handle is no blade for its bowl).
+  auto pair_task_score = [&](int h, int a) {
+    const ToolPart& head = model.parts[static_cast<std::size_t>(a)];
+    double s = head.task_score(task);
+    if (task == Task::cut && h != a)
+      s *= detail::clamp01((head.extent(1) / std::max(model.parts[static_cast<std::size_t>(h)].extent(1), 1e-9) - 0.5) / 0.3);
+    return s;
+  };
+  // Handle and acting part: the pair that makes the best handle and the best tool for the task.
+  double best = -1e300;
+  for (int h = 0; h < parts; ++h)
+    for (int a = 0; a < parts; ++a) {
+      if (a == h && parts > 1) continue;
+      // A handle is held at the far end from the head: of a handle and its neck, the handle.
+      const double apart = parts > 1 ? (model.parts[static_cast<std::size_t>(h)].box_centre - model.parts[static_cast<std::size_t>(a)].box_centre).norm() /
+                                           model.diagonal
+                                     : 0.0;
+      const double score = model.parts[static_cast<std::size_t>(h)].handle_score + 2.0 * pair_task_score(h, a) + 0.5 * apart;
+      if (score > best) {
+        best = score;
+        f.handle_part = h;
+        f.action_part = a;
+      }
+    }
+  const ToolPart& handle = model.parts[static_cast<std::size_t>(f.handle_part)];
+  const ToolPart& head = model.parts[static_cast<std::size_t>(f.action_part)];
+  f.task_score = pair_task_score(f.handle_part, f.action_part);
+  f.usable = f.task_score >= options.min_task_score;
+  if (!f.usable)
+    f.reason = "no part looks fit to " + std::string(to_string(task)) + " (best score " + std::to_string(f.task_score) + ", needs " +
+               std::to_string(options.min_task_score) + ")";
+  const double band = options.band_voxels * model.voxel_size;
+
+  // Major axis from the handle towards the head; for a single part, from its thinner end.
+  Vector3 axis = model.axes.axes.col(0);
+  Vector3 grasp;
+  double grasp_confidence = detail::clamp01(handle.handle_score / 1.5);
+  if (parts > 1) {
+    if (axis.dot(head.box_centre - handle.box_centre) < 0) axis = -axis;
+    // Along the handle the middle of its extent; across it the fitted shape's centre, which a
+    // one-sided scan does not pull towards the camera the way the points' box does.
+    const Vector3 local = handle.axes.axes.transpose() * (handle.shape.world_T_shape.translation() - handle.box_centre);
+    const bool fit_ok = handle.fit_inliers > 0.5 && (local.array().abs() <= 0.6 * handle.extent.array() + model.voxel_size).all();
+    grasp = handle.box_centre;
+    if (fit_ok)
+      for (int k = 1; k < 3; ++k) grasp += handle.axes.axes.col(k) * std::clamp(local(k), -0.5 * handle.extent(k), 0.5 * handle.extent(k));
+  } else {
+    // The end whose outer third is narrower holds.
+    const Eigen::RowVectorXd t = axis.transpose() * model.points;
+    const double lo = t.minCoeff(), hi = t.maxCoeff();
+    auto spread = [&](bool low_end) {
+      std::vector<int> idx;
+      for (Eigen::Index i = 0; i < t.size(); ++i)
+        if (low_end ? t(i) < lo + (hi - lo) / 3 : t(i) > hi - (hi - lo) / 3) idx.push_back(static_cast<int>(i));
+      Points3 p(3, static_cast<Eigen::Index>(idx.size()));
+      for (std::size_t k = 0; k < idx.size(); ++k) p.col(static_cast<Eigen::Index>(k)) = model.points.col(idx[k]);
+      return std::pair{p.rowwise().mean().eval(), p.cols() > 2 ? principal_axes(p).variances(1) : 0.0};
+    };
+    const auto [low_centre, low_spread] = spread(true);
+    const auto [high_centre, high_spread] = spread(false);
+    if (low_spread > high_spread) axis = -axis;
+    grasp = low_spread > high_spread ? high_centre : low_centre;
+    grasp_confidence *= 0.5;
+  }
+  f.major_axis = {axis, grasp_confidence, -1};
+  f.grasp_point = {grasp, grasp_confidence, f.handle_part};
+  Vector3 handle_axis = handle.axes.axes.col(0);
+  if (handle_axis.dot(axis) < 0) handle_axis = -handle_axis;
+  f.grasp_frame = {detail::frame_from(grasp, handle_axis, handle.axes.axes.col(1)), grasp_confidence, f.handle_part};
+
+  const double head_confidence = detail::clamp01(f.task_score);
+  // The tip is the far end of the head and of whatever lies beyond it (a blade's point that
+  // segmentation cut off as a part of its own).
+  ToolPart far_side;
+  for (const auto& p : model.parts)
+    if (&p == &head || (parts > 1 && axis.dot(p.box_centre - head.box_centre) > 0 && axis.dot(p.box_centre - grasp) > 0))
+      far_side.points.insert(far_side.points.end(), p.points.begin(), p.points.end());
+  int tip_count = 0, heel_count = 0;
+  const Vector3 tip = detail::band_centroid(model, far_side, axis, band, 2 * model.voxel_size, &tip_count);
+  const Vector3 heel = detail::band_centroid(model, head, -axis, band, 2 * model.voxel_size, &heel_count);
+  f.tip = {tip, head_confidence * detail::clamp01(tip_count / 3.0), f.action_part};
+  f.heel = {heel, head_confidence * detail::clamp01(heel_count / 3.0), f.action_part};
+  f.action_centre = {head.box_centre, head_confidence, f.action_part};
+
+  // The head's face: its thinnest axis, turned so the handle lies on its positive side.
+  Vector3 normal = head.axes.axes.col(2);
+  const double handle_side = normal.dot(grasp - head.box_centre);
+  if (std::abs(handle_side) > 0.5 * model.voxel_size ? handle_side < 0 : normal.dot(head.cavity.up) < 0) normal = -normal;
+  f.face_normal = {normal, detail::clamp01(head.scrape_score), f.action_part};
+  f.scoop_up = {head.cavity.up, detail::clamp01(head.scoop_score), f.action_part};
+
+  // The blade: the head's long in-plane axis; the edge on the side away from the handle's line,
+  // or on the thinner side when the handle is centred.
+  Vector3 along = head.axes.axes.col(0);
+  if (along.dot(axis) < 0) along = -along;
+  Vector3 across = head.axes.axes.col(2).cross(along).normalized();
+  const Eigen::RowVectorXd w = [&] {
+    Eigen::RowVectorXd out(static_cast<Eigen::Index>(head.points.size()));
+    for (std::size_t k = 0; k < head.points.size(); ++k) out(static_cast<Eigen::Index>(k)) = across.dot(model.points.col(head.points[k]) - head.box_centre);
+    return out;
+  }();
+  const double half = 0.5 * head.extent(1);
+  const double offset = across.dot(grasp - head.box_centre);
+  if (std::abs(offset) > 0.15 * head.extent(1)) {
+    if (offset > 0) across = -across;
+  } else {
+    auto thickness = [&](double side) {
+      double lo = 1e300, hi = -1e300;
+      for (std::size_t k = 0; k < head.points.size(); ++k)
+        if (side * w(static_cast<Eigen::Index>(k)) > 0.5 * half) {
+          const double d = head.axes.axes.col(2).dot(model.points.col(head.points[k]));
+          lo = std::min(lo, d);
+          hi = std::max(hi, d);
+        }
+      return hi > lo ? hi - lo : 0.0;
+    };
+    if (thickness(-1.0) < thickness(1.0)) across = -across;
+  }
+  // The blade point: the edge in the middle of the blade's length (the extreme points across,
+  // among those within a slice around the middle).
+  int edge_count = 0;
+  Vector3 blade_point = head.box_centre;
+  {
+    double t_lo = 1e300, t_hi = -1e300;
+    for (int i : head.points) {
+      t_lo = std::min(t_lo, along.dot(model.points.col(i)));
+      t_hi = std::max(t_hi, along.dot(model.points.col(i)));
+    }
+    const double middle = 0.5 * (t_lo + t_hi), slice = std::max(band, 0.05 * (t_hi - t_lo));
+    double extreme = -1e300;
+    for (int i : head.points)
+      if (std::abs(along.dot(model.points.col(i)) - middle) <= slice) extreme = std::max(extreme, across.dot(model.points.col(i)));
+    Vector3 sum = Vector3::Zero();
+    for (int i : head.points)
+      if (std::abs(along.dot(model.points.col(i)) - middle) <= slice && across.dot(model.points.col(i)) >= extreme - 1.5 * band) {
+        sum += model.points.col(i);
+        ++edge_count;
+      }
+    if (edge_count > 0) blade_point = sum / edge_count;
+  }
+  const double blade_confidence = detail::clamp01(head.cut_score) * detail::clamp01(edge_count / 5.0);
+  f.blade_point = {blade_point, blade_confidence, f.action_part};
+  f.blade_direction = {along, blade_confidence, f.action_part};
+  f.edge_down = {across, blade_confidence, f.action_part};
+
+  switch (task) {
+    case Task::scoop: f.tool_T_task = {detail::frame_from(head.box_centre, head.cavity.up, axis), f.scoop_up.confidence, f.action_part}; break;
+    case Task::scrape: f.tool_T_task = {detail::frame_from(head.box_centre, normal, axis), f.face_normal.confidence, f.action_part}; break;
+    case Task::cut: f.tool_T_task = {detail::frame_from(blade_point, -across, along), blade_confidence, f.action_part}; break;
+  }
+  return f;
+}
+
+}  // namespace tooluse::perception

@@ -1,0 +1,117 @@
+// Container perception against the procedural kitchen's ground truth: opening axis, rim centre
+// and radius, edge points and depth, on complete clouds, single-view scans, moved and upside-down
+// clouds; refusal of clouds that hold nothing.
+#include "tooluse/perception/pipeline.hpp"
+
+#undef CHECK  // glog's, defined through Ceres; these tests use Catch's
+#include <catch2/catch.hpp>
+#include <algorithm>
+#include <cstdio>
+#include <numbers>
+
+#include "perception_support.hpp"
+
+namespace p = tooluse::perception;
+using Eigen::Vector3d;
+
+namespace {
+struct Errors {
+  double axis_deg = 0, centre = 0, radius = 0, edge = 0, depth_ratio = 0;
+};
+
+/// Errors of `m` against `c`'s truth moved by T; edge points for queries around the container.
+Errors measure(const p::ContainerModel& m, const tooluse::ProceduralContainer& c, const Eigen::Isometry3d& T = Eigen::Isometry3d::Identity()) {
+  Errors e;
+  const Vector3d axis = T.linear() * c.truth.opening_axis;
+  e.axis_deg = std::atan2(m.rim.normal.cross(axis).norm(), m.rim.normal.dot(axis)) * 180 / std::numbers::pi;
+  e.centre = (m.rim.centre - T * c.truth.rim_centre).norm();
+  e.radius = std::abs(m.rim.radius() - c.truth.rim_radius);
+  e.depth_ratio = std::abs(m.depth - c.truth.depth) / c.truth.depth;
+  for (int k = 0; k < 8; ++k) {  // queries outside and above the rim, all around
+    const double a = 2 * std::numbers::pi * k / 8 + 0.3;
+    const Vector3d q_local = c.truth.rim_centre + Vector3d(0.3 * std::cos(a), 0.3 * std::sin(a), 0.05);
+    const Vector3d truth_local = c.truth.rim_centre + c.truth.rim_radius * Vector3d(std::cos(a), std::sin(a), 0);
+    e.edge = std::max(e.edge, (p::edge_point(m, T * q_local) - T * truth_local).norm());
+  }
+  return e;
+}
+void print_row(const std::string& name, const Errors& e) {
+  std::printf("| %-16s | %5.1f | %5.1f | %5.1f | %5.1f | %5.1f %% |\n", name.c_str(), e.axis_deg, 1000 * e.centre, 1000 * e.radius,
+              1000 * e.edge, 100 * e.depth_ratio);
+}
+}  // namespace
+
+TEST_CASE("containers: complete clouds give rim, edge points and depth close to the truth", "[perception][container]") {
+  std::printf("\ncomplete clouds (8000 points): axis in degrees, centre/radius/worst edge point in mm, depth error\n"
+              "| container | axis | centre | radius | edge | depth |\n|---|---|---|---|---|---|\n");
+  for (const auto& name : tooluse::kitchen_container_names()) {
+    const auto c = tooluse::kitchen_container(name);
+    const auto r = p::perceive_container(test_support::complete_cloud(c.object, 8000, 9).points);
+    const Errors e = measure(r.model, c);
+    print_row(name, e);
+    INFO(name);
+    CHECK(e.axis_deg < 2.0);
+    CHECK(e.centre < 0.003);
+    CHECK(e.radius < 0.003);
+    CHECK(e.edge < 0.004);
+    CHECK(e.depth_ratio < 0.05);
+  }
+}
+
+TEST_CASE("containers: single-view scans from the robot's side", "[perception][container][scan]") {
+  std::printf("\nsingle-view scans (0.7 m, 50 degrees above the table)\n"
+              "| container | axis | centre | radius | edge | depth |\n|---|---|---|---|---|---|\n");
+  for (const auto& name : tooluse::kitchen_container_names()) {
+    const auto c = tooluse::kitchen_container(name);
+    const auto cloud = test_support::scanned_cloud(c.object, Vector3d(-0.64, 0.0, 0.77), 3, 0.7);
+    const auto r = p::perceive_container(cloud.points);
+    const Errors e = measure(r.model, c);
+    print_row(name, e);
+    INFO(name);
+    CHECK(e.axis_deg < 5.0);
+    CHECK(e.centre < 0.008);
+    CHECK(e.edge < 0.010);
+    const bool bound = std::any_of(r.warnings.begin(), r.warnings.end(), [](const std::string& w) { return w.find("lower bound") != std::string::npos; });
+    if (!bound) {
+      CHECK(e.depth_ratio < 0.05);
+    } else {  // the bottom is hidden behind the near wall or a narrow neck: said so, and a lower bound
+      CHECK(r.model.depth < c.truth.depth * 1.01);
+      CHECK(r.model.depth_confidence < 0.2);
+    }
+  }
+}
+
+TEST_CASE("containers: moved and upside-down clouds give the moved rim", "[perception][container]") {
+  const auto c = tooluse::kitchen_container("bowl");
+  const auto cloud = test_support::complete_cloud(c.object, 8000, 5);
+  for (const Eigen::Isometry3d& T :
+       {Eigen::Isometry3d(Eigen::Translation3d(0.2, 0.1, 1.0) * Eigen::AngleAxisd(std::numbers::pi, Vector3d::UnitY())),
+        Eigen::Isometry3d(Eigen::Translation3d(-3.0, 0.5, 0.0) * Eigen::AngleAxisd(1.1, Vector3d(0.3, 1, -0.4).normalized()))}) {
+    const auto r = p::perceive_container(test_support::transformed(cloud, T).points);
+    const Errors e = measure(r.model, c, T);
+    CHECK(e.axis_deg < 2.0);
+    CHECK(e.centre < 0.003);
+    CHECK(e.edge < 0.004);
+    CHECK(e.depth_ratio < 0.05);
+  }
+}
+
+TEST_CASE("containers: the rim comes from the data, below a fitted superparaboloid's top", "[perception][container]") {
+  const auto c = tooluse::kitchen_container("bowl");
+  const auto r = p::perceive_container(test_support::complete_cloud(c.object, 8000, 5).points);
+  REQUIRE(r.model.shape.has_value());
+  // The superparaboloid's extent along its axis versus the data rim: reported, the data rim is exact.
+  CHECK(std::abs(r.model.rim.centre.z() - c.truth.rim_centre.z()) < 0.002);
+}
+
+TEST_CASE("containers: clouds that hold nothing are refused with a reason", "[perception][container][errors]") {
+  using Catch::Contains;
+  const auto plate = tooluse::sample_surface(tooluse::make_box({0.2, 0.2, 0.004}), 4000, 1);
+  CHECK_THROWS_WITH(p::perceive_container(plate), Contains("holds nothing"));
+  const auto ball = tooluse::sample_surface(tooluse::make_revolved({{0, -0.05}, {0.035, -0.035}, {0.05, 0}, {0.035, 0.035}, {0, 0.05}}, 32), 4000, 1);
+  CHECK_THROWS_WITH(p::perceive_container(ball), Contains("holds nothing"));
+  CHECK_THROWS_WITH(p::perceive_container(tooluse::Points3(3, 0)), Contains("empty"));
+  CHECK_THROWS_WITH(p::edge_point(p::perceive_container(test_support::complete_cloud(tooluse::kitchen_container("mug").object, 4000, 1).points).model,
+                                  Vector3d(std::numeric_limits<double>::quiet_NaN(), 0, 0)),
+                    Contains("finite"));
+}

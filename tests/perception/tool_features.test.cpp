@@ -1,0 +1,206 @@
+// Tool perception against the procedural kitchen's ground truth: segmentation (adjusted Rand
+// index against the generator's part labels), the acting part per task, and the feature errors on
+// complete clouds and single-view scans; invariance to rigid motions; determinism.
+#include "tooluse/perception/pipeline.hpp"
+
+#undef CHECK  // glog's, defined through Ceres; these tests use Catch's
+#include <catch2/catch.hpp>
+#include <algorithm>
+#include <cstdio>
+#include <map>
+#include <numbers>
+
+#include "perception_support.hpp"
+#include "tooluse/perception/rand_index.hpp"
+
+namespace p = tooluse::perception;
+using tooluse::Task;
+using Eigen::Vector3d;
+
+namespace {
+
+struct Errors {
+  double ari = 0, grasp = 0, tip = 0, heel = 0, centre = 0, direction_deg = 0;
+  bool action_ok = false;
+};
+
+double degrees_between(const Vector3d& a, const Vector3d& b) {
+  return std::atan2(a.cross(b).norm(), a.dot(b)) * 180.0 / std::numbers::pi;
+}
+
+/// The task a tool is made for: its truth's first of cut, scoop, scrape.
+Task primary_task(const tooluse::ToolTruth& t) { return t.cut ? Task::cut : t.scoop ? Task::scoop : Task::scrape; }
+
+Errors measure(const tooluse::ProceduralTool& tool, const test_support::LabelledCloud& cloud, Task task,
+               const Eigen::Isometry3d& world_T_tool = Eigen::Isometry3d::Identity()) {
+  const p::ToolPerception r = p::perceive_tool(cloud.points, task);
+  const auto& f = r.features;
+  const auto truth_labels = test_support::transfer_labels(cloud, r.cloud.points);
+  Errors e;
+  e.ari = p::adjusted_rand_index(truth_labels, r.model.labels);
+  // The acting part is right when most of its points carry the truth's head label.
+  int head = 0;
+  for (int i : r.model.parts[static_cast<std::size_t>(f.action_part)].points) head += truth_labels[static_cast<std::size_t>(i)] == tool.truth.head_part;
+  e.action_ok = head * 2 > static_cast<int>(r.model.parts[static_cast<std::size_t>(f.action_part)].points.size());
+  const auto& t = tool.truth;
+  e.grasp = (f.grasp_point.value - world_T_tool * t.grasp_point).norm();
+  e.tip = (f.tip.value - world_T_tool * t.tip).norm();
+  e.heel = (f.heel.value - world_T_tool * t.heel).norm();
+  e.centre = (f.action_centre.value - world_T_tool * t.action_centre).norm();
+  const Eigen::Matrix3d R = world_T_tool.linear();
+  if (task == Task::scoop) e.direction_deg = degrees_between(f.scoop_up.value, R * *t.scoop_up);
+  if (task == Task::cut) e.direction_deg = degrees_between(f.edge_down.value, R * *t.edge_down);
+  if (task == Task::scrape) {  // either side of a flat face
+    const double d = degrees_between(f.face_normal.value, R * *t.face_normal);
+    e.direction_deg = std::min(d, 180.0 - d);
+  }
+  return e;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+void print_row(const std::string& name, Task task, const Errors& e) {
+  std::printf("| %-15s | %-6s | %.2f | %s | %5.1f | %5.1f | %5.1f | %5.1f | %5.1f |\n", name.c_str(), std::string(tooluse::to_string(task)).c_str(),
+              e.ari, e.action_ok ? "yes" : "NO ", 1000 * e.grasp, 1000 * e.tip, 1000 * e.heel, 1000 * e.centre, e.direction_deg);
+}
+
+}  // namespace
+
+TEST_CASE("tools: complete clouds give segmentation and features close to the truth", "[perception][tool]") {
+  std::printf("\ncomplete clouds (6000 points); errors in mm, direction in degrees\n"
+              "| tool | task | ARI | head | grasp | tip | heel | centre | dir |\n|---|---|---|---|---|---|---|---|---|\n");
+  std::vector<double> tips, heels, grasps;
+  for (const auto& name : tooluse::kitchen_tool_names()) {
+    const auto tool = tooluse::kitchen_tool(name);
+    const Task task = primary_task(tool.truth);
+    const Errors e = measure(tool, test_support::complete_cloud(tool.object, 6000, 11), task);
+    print_row(name, task, e);
+    INFO(name);
+    CHECK(e.action_ok);
+    CHECK(e.direction_deg < 10.0);
+    CHECK(e.centre < 0.008);
+    if (name == "mug_scoop") continue;  // its ring handle is not split off the body (see docs/perception.md)
+    CHECK(e.ari > 0.85);
+    CHECK(e.grasp < 0.003);
+    CHECK(e.tip < 0.010);
+    CHECK(e.heel < 0.006);
+    tips.push_back(e.tip);
+    heels.push_back(e.heel);
+    grasps.push_back(e.grasp);
+  }
+  CHECK(median(tips) < 0.003);
+  CHECK(median(heels) < 0.003);
+  CHECK(median(grasps) < 0.002);
+}
+
+TEST_CASE("tools: single-view scans give features within a few millimetres", "[perception][tool][scan]") {
+  std::printf("\nsingle-view scans (0.5 m, from above and aside); errors in mm, direction in degrees\n"
+              "| tool | task | ARI | head | grasp | tip | heel | centre | dir |\n|---|---|---|---|---|---|---|---|---|\n");
+  std::vector<double> tips, heels;
+  for (const auto& name : tooluse::kitchen_tool_names()) {
+    if (name == "mug_scoop") continue;
+    const auto tool = tooluse::kitchen_tool(name);
+    const Task task = primary_task(tool.truth);
+    const Errors e = measure(tool, test_support::scanned_cloud(tool.object, Vector3d(0.3, -0.4, 1.0), 5), task);
+    print_row(name, task, e);
+    INFO(name);
+    CHECK(e.action_ok);
+    CHECK(e.ari > 0.7);
+    CHECK(e.direction_deg < 15.0);
+    CHECK(e.grasp < 0.008);
+    CHECK(e.tip < 0.012);
+    CHECK(e.heel < 0.012);
+    tips.push_back(e.tip);
+    heels.push_back(e.heel);
+  }
+  CHECK(median(tips) < 0.008);
+  CHECK(median(heels) < 0.008);
+}
+
+TEST_CASE("tools: the acting part follows the task, and unsuitable tasks are reported", "[perception][tool]") {
+  for (const auto& name : {"spatula_flat", "table_knife", "spoon", "ladle"}) {
+    const auto tool = tooluse::kitchen_tool(name);
+    const auto cloud = test_support::complete_cloud(tool.object, 5000, 3);
+    for (Task task : tooluse::kAllTasks) {
+      const auto r = p::perceive_tool(cloud.points, task);
+      INFO(name << " " << tooluse::to_string(task));
+      CHECK(r.features.usable == tool.truth.suits(task));
+      if (!r.features.usable) CHECK_THAT(r.features.reason, Catch::Contains(std::string(tooluse::to_string(task))));
+    }
+  }
+}
+
+TEST_CASE("tools: a mug is found usable as a scoop, opening up", "[perception][tool]") {
+  const auto tool = tooluse::kitchen_tool("mug_scoop");
+  const auto r = p::perceive_tool(test_support::complete_cloud(tool.object, 6000, 2).points, Task::scoop);
+  CHECK(r.features.usable);
+  // Its ring handle stays on the body (one part), which tilts the opening a few degrees.
+  CHECK(degrees_between(r.features.scoop_up.value, Vector3d::UnitZ()) < 8.0);
+  CHECK(degrees_between(r.features.tool_T_task.value.linear().col(2), Vector3d::UnitZ()) < 8.0);
+  CHECK((r.features.action_centre.value - tool.truth.action_centre).norm() < 0.008);
+}
+
+TEST_CASE("tools: rotated and upside-down clouds give the same features, transformed", "[perception][tool]") {
+  const auto tool = tooluse::kitchen_tool("spatula_angled");
+  const auto cloud = test_support::complete_cloud(tool.object, 6000, 4);
+  const auto base = p::perceive_tool(cloud.points, Task::scrape).features;
+  const std::vector<Eigen::Isometry3d> motions = {
+      Eigen::Isometry3d(Eigen::Translation3d(0.4, -0.2, 0.8) * Eigen::AngleAxisd(std::numbers::pi, Vector3d::UnitX())),  // upside down
+      Eigen::Isometry3d(Eigen::Translation3d(-1.0, 2.0, 0.1) * Eigen::AngleAxisd(2.1, Vector3d(1, -2, 0.5).normalized()))};
+  for (const auto& T : motions) {
+    const auto f = p::perceive_tool(test_support::transformed(cloud, T).points, Task::scrape).features;
+    CHECK((f.grasp_point.value - T * base.grasp_point.value).norm() < 0.003);
+    CHECK((f.tip.value - T * base.tip.value).norm() < 0.003);
+    CHECK((f.heel.value - T * base.heel.value).norm() < 0.003);
+    CHECK(degrees_between(f.major_axis.value, T.linear() * base.major_axis.value) < 2.0);
+    const double face = degrees_between(f.face_normal.value, T.linear() * base.face_normal.value);
+    CHECK(face < 3.0);
+  }
+}
+
+TEST_CASE("tools: the same cloud gives bit-identical features", "[perception][tool]") {
+  const auto tool = tooluse::kitchen_tool("chef_knife");
+  const auto cloud = test_support::complete_cloud(tool.object, 4000, 8);
+  const auto a = p::perceive_tool(cloud.points, Task::cut), b = p::perceive_tool(cloud.points, Task::cut);
+  CHECK(a.model.labels == b.model.labels);
+  CHECK(a.features.tip.value == b.features.tip.value);
+  CHECK(a.features.blade_point.value == b.features.blade_point.value);
+  CHECK(a.features.tool_T_task.value.matrix() == b.features.tool_T_task.value.matrix());
+}
+
+TEST_CASE("tools: the blade of a knife is found on its edge, pointing to the tip", "[perception][tool]") {
+  for (const auto& name : {"table_knife", "chef_knife"}) {
+    const auto tool = tooluse::kitchen_tool(name);
+    const auto f = p::perceive_tool(test_support::complete_cloud(tool.object, 6000, 6).points, Task::cut).features;
+    INFO(name);
+    CHECK((f.blade_point.value - *tool.truth.blade_point).norm() < 0.004);
+    CHECK(degrees_between(f.blade_direction.value, *tool.truth.blade_direction) < 8.0);
+    CHECK(degrees_between(f.tool_T_task.value.linear().col(2), -*tool.truth.edge_down) < 8.0);  // spine up
+  }
+}
+
+TEST_CASE("tools: bad clouds are refused or flagged with a reason", "[perception][tool][errors]") {
+  using Catch::Contains;
+  CHECK_THROWS_WITH(p::perceive_tool(tooluse::Points3(3, 0), Task::scrape), Contains("empty"));
+  tooluse::Points3 nan = tooluse::Points3::Random(3, 100);
+  nan(1, 17) = std::numeric_limits<double>::quiet_NaN();
+  CHECK_THROWS_WITH(p::perceive_tool(nan, Task::scrape), Contains("non-finite") && Contains("17"));
+  CHECK_THROWS_WITH(p::perceive_tool(tooluse::Points3::Ones(3, 200), Task::scrape), Contains("all its points coincide"));
+  CHECK_THROWS_WITH(p::perceive_tool(tooluse::Points3::Random(3, 10), Task::scrape), Contains("at least"));
+  const auto tool = tooluse::kitchen_tool("spatula_flat");
+  const auto cloud = test_support::complete_cloud(tool.object, 4000, 1);
+  const auto mm = p::perceive_tool(1000.0 * cloud.points, Task::scrape);
+  REQUIRE_FALSE(mm.warnings.empty());
+  CHECK_THAT(mm.warnings.front(), Contains("millimetres"));
+  CHECK((mm.features.tip.value / 1000.0 - tool.truth.tip).norm() < 0.005);  // still measured, in the cloud's units
+  CHECK_THROWS_WITH(p::perceive_tool(1e7 * cloud.points, Task::scrape), Contains("no unit explains"));
+  // One part only: a plain stick is not split, and says so.
+  const auto stick = tooluse::sample_surface(tooluse::make_box({0.25, 0.02, 0.02}), 3000, 2);
+  const auto one = p::perceive_tool(stick, Task::scrape);
+  CHECK(one.model.parts.size() == 1);
+  CHECK_FALSE(one.features.usable);
+  CHECK(std::any_of(one.warnings.begin(), one.warnings.end(), [](const std::string& w) { return w.find("not split") != std::string::npos; }));
+}
