@@ -7,13 +7,58 @@
 #include <filesystem>
 #include <fstream>
 
+#include "tooluse/geometry/kitchen.hpp"
+#include "tooluse/geometry/scanner.hpp"
+#include "tooluse/io/features_json.hpp"
+#include "tooluse/io/features_picture.hpp"
 #include "tooluse/io/fit_json.hpp"
+#include "tooluse/perception/pipeline.hpp"
 #include "tooluse/io/picture.hpp"
 #include "tooluse/superquadric/fit.hpp"
 #include "tooluse/superquadric/sampling.hpp"
 #include "tooluse/superquadric/synthetic.hpp"
 
 namespace sq = tooluse::superquadric;
+namespace p = tooluse::perception;
+
+namespace {
+tooluse::Points3 scan_of(const tooluse::TriangleMesh& mesh, const Eigen::Vector3d& direction, double distance) {
+  const Eigen::Vector3d centre = 0.5 * (mesh.vertices.rowwise().maxCoeff() + mesh.vertices.rowwise().minCoeff());
+  return tooluse::scan_mesh(mesh, tooluse::look_at(centre + distance * direction.normalized(), centre), tooluse::DepthCamera{}, 1).points;
+}
+
+/// Every bundled tool and container, scanned from one view, perceived, compared with the truth.
+nlohmann::json perception_stage(const std::string& out_dir) {
+  nlohmann::json results = nlohmann::json::array();
+  std::printf("\nPerception on the bundled kitchen, one simulated depth view each (errors against the truth, mm):\n");
+  std::printf("%-16s %-7s %-8s %7s %7s %7s %8s\n", "tool", "task", "usable", "grasp", "tip", "heel", "ms");
+  for (const auto& name : tooluse::kitchen_tool_names()) {
+    const auto tool = tooluse::kitchen_tool(name);
+    const tooluse::Task task = tool.truth.cut ? tooluse::Task::cut : tool.truth.scoop ? tooluse::Task::scoop : tooluse::Task::scrape;
+    const auto r = p::perceive_tool(scan_of(tool.object.mesh(), Eigen::Vector3d(0.3, -0.4, 1.0), 0.5), task);
+    const auto& f = r.features;
+    const double grasp = 1000 * (f.grasp_point.value - tool.truth.grasp_point).norm(), tip = 1000 * (f.tip.value - tool.truth.tip).norm(),
+                 heel = 1000 * (f.heel.value - tool.truth.heel).norm();
+    std::printf("%-16s %-7s %-8s %7.1f %7.1f %7.1f %8.1f\n", name.c_str(), std::string(tooluse::to_string(task)).c_str(),
+                f.usable ? "yes" : "no", grasp, tip, heel, r.time_ms);
+    p::draw_tool_features(out_dir + "/tool_" + name + ".png", r.model, f);
+    results.push_back({{"tool", name}, {"features", p::to_json(r.model, f)}, {"grasp_error_mm", grasp}, {"tip_error_mm", tip},
+                       {"heel_error_mm", heel}, {"time_ms", r.time_ms}});
+  }
+  std::printf("\n%-16s %7s %7s %9s %8s\n", "container", "rim", "radius", "depth", "ms");
+  for (const auto& name : tooluse::kitchen_container_names()) {
+    const auto c = tooluse::kitchen_container(name);
+    const auto r = p::perceive_container(scan_of(c.object.mesh(), Eigen::Vector3d(-0.64, 0.0, 0.77), 0.7));
+    const double rim = 1000 * (r.model.rim.centre - c.truth.rim_centre).norm(), radius = 1000 * std::abs(r.model.rim.radius() - c.truth.rim_radius);
+    const double depth = 100 * std::abs(r.model.depth - c.truth.depth) / c.truth.depth;
+    std::printf("%-16s %7.1f %7.1f %7.1f %% %8.1f%s\n", name.c_str(), rim, radius, depth, r.time_ms,
+                r.model.depth_confidence < 0.2 ? "  (bottom hidden: depth is a lower bound)" : "");
+    p::draw_container_features(out_dir + "/container_" + name + ".png", r.model, Eigen::Vector3d(0.5, 0.0, c.truth.depth));
+    results.push_back({{"container", name}, {"features", p::to_json(r.model)}, {"rim_centre_error_mm", rim}, {"time_ms", r.time_ms}});
+  }
+  return results;
+}
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"tooluse demo"};
@@ -27,8 +72,9 @@ int main(int argc, char** argv) {
     std::filesystem::create_directories(out_dir);
     out_dir = std::filesystem::absolute(out_dir).lexically_normal().string();
     std::printf("tooluse demo: the scrape / scoop / cut skills are not part of this build yet.\n"
-                "Running the pipeline stage that is: superquadric recovery under the EMS protocol\n"
-                "(%d random shapes per condition, fixed seeds).\n\n", cases);
+                "Running the pipeline stages that are: superquadric recovery under the EMS protocol\n"
+                "(%d random shapes per condition, fixed seeds), then perception of every bundled tool\n"
+                "and container.\n\n", cases);
     std::printf("%-24s %8s %10s %12s\n", "condition", "success", "median ms", "mean error");
     nlohmann::json results = nlohmann::json::array();
     for (const auto condition : {sq::RecoveryCondition::complete, sq::RecoveryCondition::partial,
@@ -66,9 +112,12 @@ int main(int argc, char** argv) {
       std::printf("%-24s %5d/%-3d %10.2f %12.4f\n", std::string(sq::to_string(condition)).c_str(), successes, cases,
                   times[times.size() / 2], error_sum / cases);
     }
-    std::ofstream(out_dir + "/results.json") << results.dump(1) << '\n';
-    std::printf("\nresults:  %s/results.json\npictures: %s/fit_*.png (blue: cloud, orange: fitted surface)\n",
-                out_dir.c_str(), out_dir.c_str());
+    const nlohmann::json perception = perception_stage(out_dir);
+    std::ofstream(out_dir + "/results.json") << nlohmann::json{{"fits", results}, {"perception", perception}}.dump(1) << '\n';
+    std::printf("\nresults:  %s/results.json\npictures: %s/fit_*.png (blue: cloud, orange: fitted surface)\n"
+                "          %s/tool_*.png, container_*.png (parts and fitted shapes; grasp blue, tip red, heel orange,\n"
+                "          action centre green, blade magenta; rim red, aperture green, bottom orange)\n",
+                out_dir.c_str(), out_dir.c_str(), out_dir.c_str());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 1;
