@@ -23,9 +23,14 @@ Points3 scan_of(const tooluse::TriangleMesh& mesh, const Eigen::Vector3d& direct
 
 void tool_query(benchmark::State& state, const Points3& cloud, tooluse::Task task) {
   p::ToolPerception r;
-  for (auto _ : state) {
-    r = p::perceive_tool(cloud, task);
-    benchmark::DoNotOptimize(r.features.tip.value.data());
+  try {
+    for (auto _ : state) {
+      r = p::perceive_tool(cloud, task);
+      benchmark::DoNotOptimize(r.features.tip.value.data());
+    }
+  } catch (const tooluse::Error& e) {
+    state.SkipWithError(e.what());
+    return;
   }
   state.counters["points"] = static_cast<double>(cloud.cols());
   state.counters["voxels"] = static_cast<double>(r.cloud.points.cols());
@@ -34,9 +39,14 @@ void tool_query(benchmark::State& state, const Points3& cloud, tooluse::Task tas
 
 void container_query(benchmark::State& state, const Points3& cloud) {
   p::ContainerPerception r;
-  for (auto _ : state) {
-    r = p::perceive_container(cloud);
-    benchmark::DoNotOptimize(r.model.rim.centre.data());
+  try {
+    for (auto _ : state) {
+      r = p::perceive_container(cloud);
+      benchmark::DoNotOptimize(r.model.rim.centre.data());
+    }
+  } catch (const tooluse::Error& e) {
+    state.SkipWithError(e.what());
+    return;
   }
   state.counters["points"] = static_cast<double>(cloud.cols());
   state.counters["voxels"] = static_cast<double>(r.cloud.points.cols());

@@ -152,9 +152,10 @@ TEST_CASE("tools: rotated and upside-down clouds give the same features, transfo
       Eigen::Isometry3d(Eigen::Translation3d(-1.0, 2.0, 0.1) * Eigen::AngleAxisd(2.1, Vector3d(1, -2, 0.5).normalized()))};
   for (const auto& T : motions) {
     const auto f = p::perceive_tool(test_support::transformed(cloud, T).points, Task::scrape).features;
-    CHECK((f.grasp_point.value - T * base.grasp_point.value).norm() < 0.003);
-    CHECK((f.tip.value - T * base.tip.value).norm() < 0.003);
-    CHECK((f.heel.value - T * base.heel.value).norm() < 0.003);
+    // The voxel grid is aligned with the cloud's axes: end points may move by about a voxel (3 mm).
+    CHECK((f.grasp_point.value - T * base.grasp_point.value).norm() < 0.004);
+    CHECK((f.tip.value - T * base.tip.value).norm() < 0.004);
+    CHECK((f.heel.value - T * base.heel.value).norm() < 0.004);
     CHECK(degrees_between(f.major_axis.value, T.linear() * base.major_axis.value) < 2.0);
     const double face = degrees_between(f.face_normal.value, T.linear() * base.face_normal.value);
     CHECK(face < 3.0);

@@ -162,7 +162,9 @@ inline ContainerModel build_container_model(const Points3& points, double voxel_
   Points3 candidates(3, 16);
   candidates << axes.axes, cube_directions();
   m.cavity = deepest_opening(points, candidates, cell);
-  if (!(m.cavity.max_depth > 2 * voxel_size))
+  // It holds something when the water would stand two voxels deep over a tenth of its outline
+  // (water over unseen cells counts: a narrow neck seen from the side hides its inside).
+  if (!(m.cavity.volume > 0.2 * voxel_size * m.cavity.footprint))
     throw Error("the container cloud holds nothing in any orientation: no opening found (is it a container, or a cloud of its outside only?)");
 
   // The rim: the top band along the axis; the band's plane refines the axis once.

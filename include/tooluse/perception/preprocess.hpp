@@ -23,6 +23,7 @@ namespace tooluse::perception {
 struct PreprocessOptions {
   double voxel_size = 0;                 ///< metres; 0: the extent's diagonal / voxels_per_diagonal
   double voxels_per_diagonal = 90;
+  int max_voxels = 2500;                 ///< with an automatic voxel size, coarsen it once to stay near this (0: no cap)
   bool remove_outliers = true;
   int outlier_neighbours = 12;
   double outlier_std_ratio = 2.5;
@@ -119,10 +120,15 @@ inline PreparedCloud preprocess(const Eigen::Ref<const Points3>& raw, const Prep
 
   pcl::VoxelGrid<pcl::PointXYZ> grid;
   grid.setInputCloud(detail::to_pcl(centred));
-  const float leaf = static_cast<float>(out.voxel_size);
-  grid.setLeafSize(leaf, leaf, leaf);
   pcl::PointCloud<pcl::PointXYZ> voxels;
-  grid.filter(voxels);
+  for (int pass = 0; pass < 2; ++pass) {
+    const float leaf = static_cast<float>(out.voxel_size);
+    grid.setLeafSize(leaf, leaf, leaf);
+    grid.filter(voxels);
+    // A surface's voxel count goes with 1 / leaf^2: one coarser pass keeps the cost bounded.
+    if (options.voxel_size > 0 || options.max_voxels <= 0 || static_cast<int>(voxels.size()) <= options.max_voxels) break;
+    out.voxel_size *= std::sqrt(static_cast<double>(voxels.size()) / options.max_voxels);
+  }
   Points3 points(3, static_cast<Eigen::Index>(voxels.size()));
   for (std::size_t i = 0; i < voxels.size(); ++i) points.col(static_cast<Eigen::Index>(i)) = voxels[i].getVector3fMap().cast<double>();
   if (points.cols() < options.min_points)

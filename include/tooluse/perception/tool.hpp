@@ -80,12 +80,19 @@ inline void describe_part(ToolPart& part, const Points3& points, double voxel, c
   }
   part.extent = hi - lo;
   part.box_centre = part.axes.centroid + part.axes.axes * (0.5 * (lo + hi));
+  bool fitted = false;
   try {
     const auto fit = superquadric::fit(own, options.part_fit);
-    part.shape = fit.model;
-    part.fit_rms = fit.residuals.rms_radial;
-    part.fit_inliers = fit.residuals.inlier_ratio;
-  } catch (const Error&) {  // a part too flat or thin to fit: its box stands in
+    // One side of a thin plate admits shapes far larger than the plate: those are not kept.
+    if (fit.model.scale.maxCoeff() <= 0.75 * part.extent(0) + voxel) {
+      part.shape = fit.model;
+      part.fit_rms = fit.residuals.rms_radial;
+      part.fit_inliers = fit.residuals.inlier_ratio;
+      fitted = true;
+    }
+  } catch (const Error&) {  // a part too flat or thin to fit
+  }
+  if (!fitted) {  // its extent box stands in
     part.shape.world_T_shape = Eigen::Isometry3d::Identity();
     part.shape.world_T_shape.linear() = part.axes.axes;
     part.shape.world_T_shape.translation() = part.box_centre;
