@@ -11,6 +11,9 @@ namespace tooluse::perception {
 
 struct PerceptionOptions {
   PreprocessOptions preprocess{};
+  /// Containers keep every voxel: their depth is read under the aperture, where a coarser grid
+  /// blurs the inner bottom into the walls.
+  PreprocessOptions container_preprocess{.max_voxels = 0};
   SegmentOptions segment{};
   ToolModelOptions tool_model{};
   ToolFeatureOptions tool_features{};
@@ -51,7 +54,7 @@ inline ToolPerception perceive_tool(const Eigen::Ref<const Points3>& raw, Task t
 inline ContainerPerception perceive_container(const Eigen::Ref<const Points3>& raw, const PerceptionOptions& options = {}) {
   const auto started = std::chrono::steady_clock::now();
   ContainerPerception out;
-  out.cloud = preprocess(raw, options.preprocess);
+  out.cloud = preprocess(raw, options.container_preprocess);
   out.model = build_container_model(out.cloud.points, out.cloud.voxel_size, options.container);
   out.warnings = out.cloud.warnings;
   out.warnings.insert(out.warnings.end(), out.model.warnings.begin(), out.model.warnings.end());
