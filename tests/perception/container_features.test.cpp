@@ -96,11 +96,11 @@ TEST_CASE("containers: moved and upside-down clouds give the moved rim", "[perce
   }
 }
 
-TEST_CASE("containers: the rim comes from the data, below a fitted superparaboloid's top", "[perception][container]") {
+TEST_CASE("containers: the rim height comes from the data, a superparaboloid is fitted for reference", "[perception][container]") {
   const auto c = tooluse::kitchen_container("bowl");
   const auto r = p::perceive_container(test_support::complete_cloud(c.object, 8000, 5).points);
   REQUIRE(r.model.shape.has_value());
-  // The superparaboloid's extent along its axis versus the data rim: reported, the data rim is exact.
+  CHECK(r.model.shape->model.kind == tooluse::superquadric::ModelKind::superparaboloid);
   CHECK(std::abs(r.model.rim.centre.z() - c.truth.rim_centre.z()) < 0.002);
 }
 
