@@ -21,35 +21,28 @@ Points3 scan_of(const tooluse::TriangleMesh& mesh, const Eigen::Vector3d& direct
   return tooluse::scan_mesh(mesh, tooluse::look_at(centre + distance * direction.normalized(), centre), tooluse::DepthCamera{}, 1).points;
 }
 
-void tool_query(benchmark::State& state, const Points3& cloud, tooluse::Task task) {
-  p::ToolPerception r;
+/// Times `perceive()` on one cloud; a cloud the pipeline refuses is reported, not a crash.
+template <class Perceive>
+void query(benchmark::State& state, const Points3& cloud, Perceive perceive) {
   try {
     for (auto _ : state) {
-      r = p::perceive_tool(cloud, task);
-      benchmark::DoNotOptimize(r.features.tip.value.data());
+      auto r = perceive(cloud);
+      benchmark::DoNotOptimize(r.time_ms);
+      state.counters["voxels"] = static_cast<double>(r.cloud.points.cols());
     }
   } catch (const tooluse::Error& e) {
     state.SkipWithError(e.what());
     return;
   }
   state.counters["points"] = static_cast<double>(cloud.cols());
-  state.counters["voxels"] = static_cast<double>(r.cloud.points.cols());
-  state.counters["parts"] = static_cast<double>(r.model.parts.size());
+}
+
+void tool_query(benchmark::State& state, const Points3& cloud, tooluse::Task task) {
+  query(state, cloud, [task](const Points3& c) { return p::perceive_tool(c, task); });
 }
 
 void container_query(benchmark::State& state, const Points3& cloud) {
-  p::ContainerPerception r;
-  try {
-    for (auto _ : state) {
-      r = p::perceive_container(cloud);
-      benchmark::DoNotOptimize(r.model.rim.centre.data());
-    }
-  } catch (const tooluse::Error& e) {
-    state.SkipWithError(e.what());
-    return;
-  }
-  state.counters["points"] = static_cast<double>(cloud.cols());
-  state.counters["voxels"] = static_cast<double>(r.cloud.points.cols());
+  query(state, cloud, [](const Points3& c) { return p::perceive_container(c); });
 }
 
 tooluse::Task task_of(const tooluse::ToolTruth& t) { return t.cut ? tooluse::Task::cut : t.scoop ? tooluse::Task::scoop : tooluse::Task::scrape; }
