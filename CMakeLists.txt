@@ -40,6 +40,10 @@ target_link_libraries(tooluse_fit INTERFACE tooluse_core Ceres::ceres)
 
 add_library(tooluse_perception INTERFACE)
 target_link_libraries(tooluse_perception INTERFACE tooluse_fit nanoflann::nanoflann ${TOOLUSE_PCL_TARGETS})
+# Debian's PCL is built as C++14, where Eigen gives PCL's types their own operator new/delete.
+# PCL objects are created on one side of the library boundary and destroyed on the other, so
+# code including PCL must make the same choice or the two halves of an allocation differ.
+target_compile_definitions(tooluse_perception INTERFACE EIGEN_HAS_CXX17_OVERALIGN=0)
 
 add_library(tooluse_kinematics INTERFACE)
 target_link_libraries(tooluse_kinematics INTERFACE tooluse_core urdfdom::urdfdom_model)
@@ -71,6 +75,9 @@ if(TOOLUSE_SANITIZE)
   target_compile_options(tooluse_build_flags INTERFACE -fsanitize=address,undefined
     -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   target_link_options(tooluse_build_flags INTERFACE -fsanitize=address,undefined)
+  # Under ASan Eigen stops trusting malloc's 16-byte alignment and offsets its pointers, while
+  # the uninstrumented Debian libraries free Eigen-aligned memory with plain free().
+  target_compile_definitions(tooluse_build_flags INTERFACE EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
 include(CheckLinkerFlag)
 check_linker_flag(CXX -fuse-ld=lld TOOLUSE_HAVE_LLD)
