@@ -28,7 +28,7 @@ tooluse_find_dependencies(core fit perception kinematics sim mesh io)
 # ---------------------------------------------------------------------------------------------
 # The library: header-only INTERFACE targets, one per component, plus the umbrella.
 # Each component names only the dependencies its headers include.
-set(tooluse_components core fit perception kinematics sim mesh io)
+set(tooluse_components core fit perception kinematics sim mesh io skills)
 add_library(tooluse_core INTERFACE)
 target_include_directories(tooluse_core INTERFACE
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
@@ -50,6 +50,10 @@ target_link_libraries(tooluse_kinematics INTERFACE tooluse_core urdfdom::urdfdom
 
 add_library(tooluse_sim INTERFACE)
 target_link_libraries(tooluse_sim INTERFACE tooluse_core PkgConfig::BULLET)
+
+# Skills and the episode driver: perception, the kinematic chain and the simulation together.
+add_library(tooluse_skills INTERFACE)
+target_link_libraries(tooluse_skills INTERFACE tooluse_perception tooluse_kinematics tooluse_sim)
 
 add_library(tooluse_mesh INTERFACE)
 target_link_libraries(tooluse_mesh INTERFACE tooluse_core assimp::assimp)
@@ -105,7 +109,7 @@ endif()
 # Install: headers, the exported targets, the config with one find_dependency block a component.
 install(DIRECTORY include/tooluse DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS tooluse_tooluse tooluse_core tooluse_fit tooluse_perception tooluse_kinematics
-        tooluse_sim tooluse_mesh tooluse_io EXPORT tooluseTargets)
+        tooluse_sim tooluse_mesh tooluse_io tooluse_skills EXPORT tooluseTargets)
 set(tooluse_cmake_dir ${CMAKE_INSTALL_DATADIR}/cmake/tooluse)
 install(EXPORT tooluseTargets NAMESPACE tooluse:: DESTINATION ${tooluse_cmake_dir})
 configure_package_config_file(cmake/tooluseConfig.cmake.in

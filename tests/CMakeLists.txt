@@ -28,6 +28,7 @@ tooluse_add_test(NAME test_perception_geometry SOURCES perception/geometry.test.
 tooluse_add_test(NAME test_perception_tools SOURCES perception/tool_features.test.cpp LINK tooluse::perception)
 tooluse_add_test(NAME test_perception_containers SOURCES perception/container_features.test.cpp LINK tooluse::perception)
 tooluse_add_test(NAME test_perception_assets SOURCES perception/ycb.test.cpp LINK tooluse::perception tooluse::mesh ASSETS)
+tooluse_add_test(NAME test_skills SOURCES skills/episode.test.cpp LINK tooluse::skills)
 
 # Kinematics against KDL (a test-only oracle) and the expression language against finite
 # differences and ceres::Jet.

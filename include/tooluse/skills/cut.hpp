@@ -1,0 +1,60 @@
+#pragma once
+// Cut: a blade goes down through material lying on the table, until the table stops it, then is
+// pulled back along its own axis, staying on the table, so that the edge slices the material.
+//
+// Beyond the published skill: the blade comes down where its perceived tip reaches beyond the
+// far end of the material, so that the pull cuts the whole length, not only what lies behind
+// the blade's middle.
+#include "tooluse/skills/skill.hpp"
+
+namespace tooluse::skills {
+
+struct CutParameters {
+  double above_height = 0.30;
+  double press = 0.01;        ///< m below the table top the cut aims at: the table stops the blade
+  double pull_length = 0.30;  ///< m back along the blade
+  double overhang = 0.01;     ///< m the tip reaches beyond the material's far end
+  GoalTolerances tolerances{.position = 0.005};
+  control::StopConditions above{.twist_threshold = 0.02, .activation_distance = 0.15, .timeout_seconds = 30.0};
+  control::StopConditions cut{.twist_threshold = 0.002, .activation_distance = 0.15, .on_contact = true, .timeout_seconds = 20.0};
+  control::StopConditions pull{.twist_threshold = 0.02, .activation_distance = 0.15, .timeout_seconds = 20.0};
+};
+
+struct CutScene {
+  Vector3d target = Vector3d::Zero();  ///< the material's centre on the table top, chain root frame
+  double length = 0;                   ///< the material's extent along the cut
+  Vector3d direction = Vector3d::UnitX();  ///< horizontal: the blade points this way while cutting
+};
+
+template <int N>
+auto make_cut(const kinematics::Chain& chain, const ToolInHand& tool, const CutScene& scene, const CutParameters& p = {}) {
+  detail::require_usable(tool.features, Task::cut);
+  detail::check_finite(scene.target, "cut: the target");
+  const auto& f = tool.features;
+  const Vector3d u = horizontal(scene.direction);
+  const Vector3d up = Vector3d::UnitZ();
+  const Matrix3d goal_R = rotation_from_x_z(u, up);  // blade along u, spine up, edge down
+  if (!(p.pull_length > scene.length + p.overhang))
+    throw Error("cut: a pull of " + std::to_string(p.pull_length) + " m cannot cross material " + std::to_string(scene.length) + " m long");
+  const double tip_ahead = (f.tip.value - f.blade_point.value).dot(f.blade_direction.value);
+  const Vector3d down_at = scene.target + std::max(0.0, 0.5 * scene.length + p.overhang - tip_ahead) * u;
+  auto parameters = std::make_unique<expr::Parameters>();
+  std::vector<Goal> goals{{"above", down_at + p.above_height * up, goal_R},
+                          {"cut", down_at - p.press * up, goal_R},
+                          {"pull", down_at - p.press * up - p.pull_length * u, goal_R}};
+  std::vector<PhaseGoals> slots;
+  for (const auto& g : goals)
+    slots.push_back({parameters->vector(g.phase + " target", g.target), parameters->rotation(g.phase + " rotation", g.goal_R)});
+  const Vector3d blade = tool.link_p(f.blade_point.value);
+  const Matrix3d link_R_task = tool.link_R_task();
+  auto phase = [&](int k, const control::StopConditions& stop) {
+    return goal_phase<N>(chain, *parameters, goals[k].phase, tool.link, blade, link_R_task, slots[k], p.tolerances, stop);
+  };
+  auto a = phase(0, p.above);
+  auto b = phase(1, p.cut);
+  auto c = phase(2, p.pull);
+  using S = control::PhaseSequence<N, decltype(a), decltype(b), decltype(c)>;
+  return Skill<S>{std::move(parameters), std::move(goals), S(std::move(a), std::move(b), std::move(c)), "table"};
+}
+
+}  // namespace tooluse::skills

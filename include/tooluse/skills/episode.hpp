@@ -1,0 +1,425 @@
+#pragma once
+// One episode: a tool and a container (meshes, and optionally their point clouds) → perception →
+// the tool placed in the PR2's right gripper at the perceived grasp → the skill built from the
+// perceived features → the Bullet simulation with its material → the automatic success measure.
+//
+// The world frame is the robot's base_footprint; the chain's root is base_link. The container
+// stands on the table in front of the right arm; perception sees it from the robot's head and
+// reports it in the world frame (a calibrated camera), and sees the tool on its own from around.
+#include <chrono>
+#include <map>
+#include <optional>
+
+#include "tooluse/geometry/kitchen.hpp"
+#include "tooluse/geometry/scanner.hpp"
+#include "tooluse/kinematics/urdf.hpp"
+#include "tooluse/perception/pipeline.hpp"
+#include "tooluse/robots/pr2.hpp"
+#include "tooluse/sim/materials.hpp"
+#include "tooluse/sim/recording.hpp"
+#include "tooluse/sim/robot.hpp"
+#include "tooluse/skills/cut.hpp"
+#include "tooluse/skills/scoop.hpp"
+#include "tooluse/skills/scrape.hpp"
+
+namespace tooluse::skills {
+
+inline constexpr int kArmDof = 8;
+
+inline const std::vector<std::string>& pr2_right_arm_joints() {
+  static const std::vector<std::string> names{"torso_lift_joint",       "r_shoulder_pan_joint", "r_shoulder_lift_joint",
+                                              "r_upper_arm_roll_joint", "r_elbow_flex_joint",   "r_forearm_roll_joint",
+                                              "r_wrist_flex_joint",     "r_wrist_roll_joint"};
+  return names;
+}
+
+struct EpisodeObject {
+  std::string name;
+  TriangleMesh mesh;              ///< in the object's frame, metres
+  std::optional<Points3> cloud;   ///< in the same frame; scanned from the mesh when absent
+};
+
+struct EpisodeOptions {
+  std::uint64_t seed = 0;
+  double control_rate = 100.0;     ///< Hz
+  double max_sim_seconds = 60.0;   ///< the whole skill
+  double settle_seconds = 1.0;     ///< after the skill, before the verdict
+  double record_rate = 50.0;       ///< Hz of the recorded trajectory
+  Vector3d container_offset{-0.17, -0.20, 0};  ///< from the table top centre (right of the robot)
+  perception::PerceptionOptions perception{};
+  ScrapeParameters scrape{};
+  ScoopParameters scoop{};
+  CutParameters cut{};
+  sim::GrainsOptions grains{.count = 120, .radius = 0.006};
+  int min_grains_held = 3;
+  sim::BlockOptions block{.nx = 8, .ny = 6, .nz = 2, .radius = 0.008};
+};
+
+struct PhaseReport {
+  std::string name;
+  double start_time = 0, end_time = 0;
+  std::string reason;   ///< why it ended
+  bool reached = false;
+  double final_distance = 0;
+  int ticks = 0;
+};
+
+struct EpisodeResult {
+  Task task = Task::scrape;
+  std::string tool, container;
+  bool success = false;
+  std::string reason;               ///< what decided the verdict, in words
+  sim::Metric metric;
+  std::vector<PhaseReport> phases;
+  std::vector<Goal> goals;          ///< chain root frame
+  double sim_time_s = 0, wall_time_s = 0, perception_ms = 0;
+  std::vector<std::string> joint_names;
+  std::vector<sim::Frame> trajectory;  ///< joints, tool pose, material
+  std::vector<double> error_times;     ///< per control tick: time and the phase's goal distance
+  std::vector<double> goal_distances;
+  std::vector<std::string> warnings;
+  perception::ToolFeatures tool_features;  ///< tool frame
+  std::optional<perception::ContainerModel> container_model;  ///< world frame
+};
+
+namespace detail {
+/// Convex pieces for a concave tool: the surface, sampled finely, grouped by the cell of a grid
+/// its points fall in, each group a convex piece (thin walls, like a ladle's bowl, stay thin and
+/// open; a blade's two faces share cells and make thin slabs).
+inline std::vector<Points3> convex_cells(const TriangleMesh& mesh, double cell) {
+  std::map<std::array<long, 3>, std::vector<Vector3>> groups;
+  auto add = [&](const Vector3& p) {
+    groups[{std::lround(std::floor(p.x() / cell)), std::lround(std::floor(p.y() / cell)), std::lround(std::floor(p.z() / cell))}].push_back(p);
+  };
+  for (Eigen::Index f = 0; f < mesh.faces.cols(); ++f) {
+    const Vector3 a = mesh.vertices.col(mesh.faces(0, f)), b = mesh.vertices.col(mesh.faces(1, f)), c = mesh.vertices.col(mesh.faces(2, f));
+    const double longest = std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
+    const int n = std::clamp(static_cast<int>(std::ceil(longest / (0.5 * cell))), 1, 200);
+    for (int i = 0; i <= n; ++i)
+      for (int j = 0; i + j <= n; ++j) add(a + (b - a) * (double(i) / n) + (c - a) * (double(j) / n));
+  }
+  std::vector<Points3> pieces;
+  for (auto& [key, v] : groups) {
+    std::sort(v.begin(), v.end(), [](const Vector3& x, const Vector3& y) { return std::lexicographical_compare(x.data(), x.data() + 3, y.data(), y.data() + 3); });
+    v.erase(std::unique(v.begin(), v.end()), v.end());
+    Vector3 lo = v.front(), hi = v.front();
+    for (const auto& p : v) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+    if (v.size() < 4 || (hi - lo).maxCoeff() < 1e-4) continue;  // a sliver: its neighbours' pieces cover it
+    Points3 p(3, static_cast<Eigen::Index>(v.size()));
+    for (std::size_t i = 0; i < v.size(); ++i) p.col(static_cast<Eigen::Index>(i)) = v[i];
+    pieces.push_back(std::move(p));
+  }
+  return pieces;
+}
+
+inline Eigen::Isometry3d translation(const Vector3d& p) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.translation() = p;
+  return T;
+}
+
+/// Views of an object from around it (a turntable), at `range` from its centre.
+inline std::vector<Eigen::Isometry3d> views_around(const Vector3d& centre, double range) {
+  std::vector<Eigen::Isometry3d> views;
+  for (int k = 0; k < 6; ++k) {
+    const double a = 2 * std::numbers::pi * k / 6, e = (k % 2 ? 0.6 : -0.4);
+    const Vector3d eye = centre + range * Vector3d(std::cos(a) * std::cos(e), std::sin(a) * std::cos(e), std::sin(e));
+    views.push_back(look_at(eye, centre, std::abs(std::sin(e)) > 0.99 ? Vector3d::UnitX() : Vector3d::UnitZ()));
+  }
+  return views;
+}
+
+/// Runs a goal phase kinematically (a perfect velocity-controlled arm) to find a start pose.
+template <class Phase>
+bool settle_kinematically(Phase& phase, Eigen::Matrix<double, kArmDof, 1>& q, double seconds) {
+  control::PhaseInput<kArmDof> in;
+  control::PhaseOutput<kArmDof> out;
+  in.q = q;
+  in.q_dot_measured.setZero();
+  phase.start(0);
+  for (double t = 0; t < seconds; t += 0.01) {
+    in.time = t;
+    const auto end = phase.update(in, out);
+    if (end != control::PhaseEnd::running) {
+      q = in.q;
+      return control::reached_goal(end);
+    }
+    in.q_dot_measured = out.command;
+    in.q += 0.01 * out.command;
+  }
+  q = in.q;
+  return false;
+}
+
+inline std::string metres(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.3f m", v);
+  return b;
+}
+}  // namespace detail
+
+/// The bundled procedural objects as episode inputs.
+inline EpisodeObject kitchen_tool_object(const std::string& name) { return {name, kitchen_tool(name).object.mesh(), std::nullopt}; }
+inline EpisodeObject kitchen_container_object(const std::string& name) {
+  return {name, kitchen_container(name).object.mesh(), std::nullopt};
+}
+
+/// The scene each task runs on by default.
+struct DefaultScene {
+  std::string tool, container;
+};
+inline DefaultScene default_scene(Task task) {
+  switch (task) {
+    case Task::scrape: return {"spatula_flat", "bowl"};
+    case Task::scoop: return {"ladle", "bowl_large"};
+    case Task::cut: return {"chef_knife", "block"};
+  }
+  return {};
+}
+
+/// Runs one episode. Never throws for bad objects or unreachable goals: the result says why.
+inline EpisodeResult run_episode(Task task, const EpisodeObject& tool_object, const std::optional<EpisodeObject>& container_object,
+                                 const EpisodeOptions& options = {}) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  EpisodeResult result;
+  result.task = task;
+  result.tool = tool_object.name;
+  result.container = container_object ? container_object->name : "block";
+  result.metric.name = task == Task::scrape ? "material inside the container" : task == Task::scoop ? "grains held after the lift" : "glue joints left across the cut";
+  auto finish = [&](std::string reason) {
+    result.reason = std::move(reason);
+    result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    return result;
+  };
+  try {
+    static const kinematics::RobotModel robot_model = kinematics::parse_urdf(robots::pr2_urdf);
+    static const kinematics::Chain chain = kinematics::Chain::build(robot_model, "base_link", "r_gripper_tool_frame");
+    const std::string hand = "r_gripper_tool_frame";
+    result.joint_names = pr2_right_arm_joints();
+
+    sim::World world;
+    const Vector3d table_top = world.options().table_top_centre;
+    const Vector3d place = table_top + options.container_offset;
+
+    // -- perception of the tool, seen on its own from around ------------------------------------
+    if (tool_object.mesh.faces.cols() == 0 && !tool_object.cloud) return finish("the tool has neither a mesh nor a cloud");
+    if (tool_object.mesh.faces.cols() == 0) return finish("the tool needs a mesh for the simulation");
+    Points3 tool_cloud;
+    if (tool_object.cloud) {
+      tool_cloud = *tool_object.cloud;
+    } else {
+      const Vector3d c = 0.5 * (tool_object.mesh.vertices.rowwise().minCoeff() + tool_object.mesh.vertices.rowwise().maxCoeff());
+      tool_cloud = scan_mesh(tool_object.mesh, detail::views_around(c, 0.5), DepthCamera{}, options.seed).points;
+    }
+    auto tool_seen = perception::perceive_tool(tool_cloud, task, options.perception);
+    result.perception_ms += tool_seen.time_ms;
+    result.warnings = tool_seen.warnings;
+    result.tool_features = tool_seen.features;
+    if (!tool_seen.features.usable) return finish("the tool has no part usable to " + std::string(to_string(task)) + ": " + tool_seen.features.reason);
+
+    // -- the container (or the material to cut) on the table, seen from the head ----------------
+    const Eigen::Isometry3d world_T_base = Eigen::Isometry3d(Eigen::Translation3d(0, 0, 0.051));  // base_footprint → base_link
+    const Eigen::Isometry3d base_T_world = world_T_base.inverse();
+    Eigen::Isometry3d world_T_container = Eigen::Isometry3d::Identity();
+    btRigidBody* container_body = nullptr;
+    double container_top = 0, container_radius = 0, container_bottom = 0;
+    std::optional<perception::ContainerModel> seen_container;
+    if (task != Task::cut) {
+      if (!container_object) return finish(std::string(to_string(task)) + " needs a container");
+      const TriangleMesh& cmesh = container_object->mesh;
+      if (cmesh.faces.cols() == 0) return finish("the container needs a mesh for the simulation");
+      const Vector3 lo = cmesh.vertices.rowwise().minCoeff(), hi = cmesh.vertices.rowwise().maxCoeff();
+      if ((hi - lo).maxCoeff() > 2.0) return finish("the container is " + detail::metres((hi - lo).maxCoeff()) + " across: are its units metres?");
+      // stands on the table with its footprint centre at `place`
+      world_T_container = detail::translation(place - Vector3d(0.5 * (lo.x() + hi.x()), 0.5 * (lo.y() + hi.y()), lo.z()));
+      container_body = world.add_static_mesh("container", cmesh, world_T_container, {0.5});
+      container_top = place.z() + (hi.z() - lo.z());
+      container_bottom = place.z();
+      container_radius = 0.5 * std::min(hi.x() - lo.x(), hi.y() - lo.y());
+      Points3 cloud_world;
+      if (container_object->cloud) {
+        cloud_world = world_T_container * *container_object->cloud;
+      } else {
+        // the head camera: above and behind the table's front edge, looking down at the container
+        const TriangleMesh in_world = transformed(cmesh, Eigen::Affine3d(world_T_container.matrix()));
+        const Vector3d eye(0.05, 0.0, 1.45);
+        cloud_world = scan_mesh(in_world, {look_at(eye, place), look_at(eye + Vector3d(0, -0.25, 0), place)}, DepthCamera{}, options.seed + 1).points;
+      }
+      auto container_seen = perception::perceive_container(cloud_world, options.perception);
+      result.perception_ms += container_seen.time_ms;
+      result.warnings.insert(result.warnings.end(), container_seen.warnings.begin(), container_seen.warnings.end());
+      seen_container = container_seen.model;
+      result.container_model = container_seen.model;
+    }
+
+    // -- the robot at a ready pose, the tool in its hand -----------------------------------------
+    ToolInHand held;
+    held.link = hand;
+    held.features = tool_seen.features;
+    held.link_T_tool = gripper_T_tool_from_grasp(tool_seen.features);
+    Eigen::Matrix<double, kArmDof, 1> q;
+    q << 0.2, -0.5, 0.1, -1.4, -1.2, 0.0, -0.6, 0.0;
+    {
+      // ready: the hand 25 cm above the table, the tool's task frame as the first phase wants it
+      expr::Parameters ready;
+      const Vector3d ready_p = base_T_world * Vector3d(0.52, -0.22, table_top.z() + 0.28);
+      Matrix3d ready_R = rotation_from_x_z(Vector3d::UnitX(), Vector3d::UnitZ());
+      PhaseGoals g{ready.vector("target", ready_p), ready.rotation("rotation", ready_R)};
+      auto phase = goal_phase<kArmDof>(chain, ready, "ready", hand, Vector3d::Zero(), Matrix3d::Identity(), g, {.position = 0.005},
+                                       {.twist_threshold = 0.002});
+      if (!detail::settle_kinematically(phase, q, 20.0)) return finish("the ready pose above the table is out of the arm's reach");
+    }
+    sim::RobotOptions ro;
+    ro.active_joints = pr2_right_arm_joints();
+    for (int i = 0; i < kArmDof; ++i) ro.initial_positions[ro.active_joints[i]] = q[i];
+    ro.locked_positions = {{"l_shoulder_pan_joint", 1.5}, {"l_shoulder_lift_joint", 1.2}, {"l_elbow_flex_joint", -2.0},
+                           {"r_gripper_l_finger_joint", 0.1}};
+    sim::Robot robot(world, robot_model, ro);
+    const Eigen::Isometry3d world_T_hand = robot.world_T_link(hand);
+    btRigidBody* tool_body = world.add_compound("tool", detail::convex_cells(tool_object.mesh, 0.012), 0.12,
+                                                world_T_hand * held.link_T_tool, {0.5});
+    robot.attach(tool_body, hand);
+
+    // -- the material ----------------------------------------------------------------------------
+    std::optional<sim::Butter> butter;
+    std::optional<sim::Grains> grains;
+    std::optional<sim::CuttableBlock> block;
+    const auto& f = tool_seen.features;
+    const Eigen::Isometry3d world_T_tool = world_T_hand * held.link_T_tool;
+    Vector3d cut_centre = Vector3d::Zero(), cut_direction = Vector3d::UnitX();
+    if (task == Task::scrape) {
+      // on the face that meets the rim: opposite the task frame's z, just clear of the surface
+      const Eigen::Isometry3d& tool_T_task = f.tool_T_task.value;
+      const auto& head = tool_seen.model.parts[static_cast<std::size_t>(f.action_part)];
+      const double half_thickness = 0.5 * head.extent(2);
+      const Vector3d z = tool_T_task.linear().col(2);
+      Eigen::Isometry3d tool_T_butter = tool_T_task;
+      tool_T_butter.translation() = f.action_centre.value - (half_thickness + 0.0055) * z;
+      butter.emplace(world, tool_body, world_T_tool * tool_T_butter);
+    } else if (task == Task::scoop) {
+      grains.emplace(world, place + Vector3d(0, 0, 0.01), 0.6 * container_radius, options.grains);
+    } else {
+      cut_centre = place;
+      cut_direction = horizontal(place - Vector3d(0, -0.19, 0));
+      sim::BlockOptions bo = options.block;
+      // rows along the cut: the lattice's x follows the blade
+      block.emplace(world, place, bo);
+    }
+    // robot still while the material settles
+    for (int s = 0; s < static_cast<int>(1.0 / world.dt()); ++s) {
+      robot.command_velocities(Eigen::VectorXd::Zero(kArmDof));
+      world.step();
+    }
+
+    // -- the skill, from the features ------------------------------------------------------------
+    const Eigen::Isometry3d base_T_hand = base_T_world * robot.world_T_link(hand);
+    auto run = [&](auto skill) {
+      result.goals = skill.goals;
+      std::vector<const btCollisionObject*> tool_colliders{tool_body};
+      std::vector<const btCollisionObject*> target_colliders;
+      if (skill.contact_with == "table") target_colliders.push_back(world.table());
+      else if (container_body) target_colliders.push_back(container_body);
+      control::PhaseInput<kArmDof> in;
+      control::PhaseOutput<kArmDof> out;
+      sim::Recorder recorder(options.record_rate);
+      const int steps_per_tick = std::max(1, static_cast<int>(std::lround(1.0 / (options.control_rate * world.dt()))));
+      const double start = world.time();
+      auto material = [&] {
+        std::vector<Vector3d> m;
+        if (butter) m.push_back(butter->position());
+        if (grains) m = grains->positions();
+        return m;
+      };
+      while (skill.sequence.status() == control::RunnerStatus::running && world.time() - start < options.max_sim_seconds) {
+        in.q = robot.positions();
+        in.q_dot_measured = robot.velocities();
+        in.time = world.time() - start;
+        in.contact = world.touching(tool_colliders, target_colliders, 0.002);
+        skill.sequence.update(in, out);
+        if (!out.command.allFinite()) out.command.setZero(kArmDof);
+        robot.command_velocities(out.command);
+        result.error_times.push_back(in.time);
+        result.goal_distances.push_back(out.goal_distance);
+        recorder.offer(in.time, in.q, robot.world_T_link(hand) * held.link_T_tool, material());
+        for (int s = 0; s < steps_per_tick; ++s) {
+          if (butter) butter->update(world);
+          world.step();
+        }
+      }
+      const auto status = skill.sequence.status();
+      // hold still while the material comes to rest
+      for (int s = 0; s < static_cast<int>(options.settle_seconds / world.dt()); ++s) {
+        robot.command_velocities(Eigen::VectorXd::Zero(kArmDof));
+        if (butter) butter->update(world);
+        world.step();
+        if (s % 10 == 0) recorder.offer(world.time() - start, robot.positions(), robot.world_T_link(hand) * held.link_T_tool, material());
+      }
+      result.trajectory = recorder.frames();
+      result.sim_time_s = world.time() - start;
+      for (const auto& e : skill.sequence.log()) {
+        if (e.ticks == 0) continue;
+        result.phases.push_back({e.name, e.start_time, e.end_time, e.end == control::PhaseEnd::running ? "not finished" : control::to_string(e.end),
+                                 control::reached_goal(e.end), e.final_goal_distance, e.ticks});
+      }
+      return status;
+    };
+
+    control::RunnerStatus status = control::RunnerStatus::running;
+    if (task == Task::scrape) {
+      ScrapeScene scene;
+      scene.rim = seen_container->rim;
+      scene.rim.centre = base_T_world * scene.rim.centre;
+      scene.rim.normal = base_T_world.linear() * scene.rim.normal;
+      scene.rim.major_direction = base_T_world.linear() * scene.rim.major_direction;
+      status = run(make_scrape<kArmDof>(chain, held, scene, base_T_hand * held.features.heel.value, options.scrape));
+    } else if (task == Task::scoop) {
+      ScoopScene scene;
+      scene.rim = seen_container->rim;
+      scene.rim.centre = base_T_world * scene.rim.centre;
+      scene.rim.normal = base_T_world.linear() * scene.rim.normal;
+      scene.rim.major_direction = base_T_world.linear() * scene.rim.major_direction;
+      scene.depth = seen_container->depth;
+      scene.head_depth = tool_seen.model.parts[static_cast<std::size_t>(tool_seen.features.action_part)].extent(2);
+      scene.far_direction = horizontal(scene.rim.centre - Vector3d(0, -0.19, 0));
+      status = run(make_scoop<kArmDof>(chain, held, scene, options.scoop));
+    } else {
+      CutScene scene;
+      scene.target = base_T_world * cut_centre;
+      scene.length = 2 * options.block.radius * options.block.nx;
+      scene.direction = cut_direction;
+      status = run(make_cut<kArmDof>(chain, held, scene, options.cut));
+    }
+
+    // -- the verdict -----------------------------------------------------------------------------
+    if (task == Task::scrape) {
+      const Vector3d centre = place;
+      result.metric = butter->inside([&](const Vector3d& p) {
+        return Vector3d(p.x() - centre.x(), p.y() - centre.y(), 0).norm() < container_radius && p.z() > container_bottom &&
+               p.z() < container_top + 0.005;
+      });
+    } else if (task == Task::scoop) {
+      const int held_count = grains->count_where([&](const Vector3d& p) { return p.z() > container_top + 0.03; });
+      result.metric = {"grains held after the lift", static_cast<double>(held_count), static_cast<double>(options.min_grains_held),
+                       held_count >= options.min_grains_held};
+    } else {
+      const Vector3d normal = Vector3d::UnitZ().cross(cut_direction).normalized();
+      result.metric = block->cut(cut_centre, normal);
+    }
+    result.success = result.metric.success && status == control::RunnerStatus::finished;
+    if (status != control::RunnerStatus::finished) {
+      std::string why = "the skill did not finish";
+      for (const auto& p : result.phases)
+        if (!p.reached) why = "phase '" + p.name + "' ended: " + p.reason;
+      return finish(why);
+    }
+    char line[160];
+    std::snprintf(line, sizeof line, "%s: %g (%s %g)", result.metric.name.c_str(), result.metric.value,
+                  task == Task::cut ? "at most" : "at least", result.metric.threshold);
+    return finish(std::string(result.metric.success ? "succeeded, " : "failed, ") + line);
+  } catch (const std::exception& e) {
+    result.success = false;
+    return finish(e.what());
+  }
+}
+
+}  // namespace tooluse::skills

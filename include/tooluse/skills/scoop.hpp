@@ -1,0 +1,78 @@
+#pragma once
+// Scoop: material is taken out of a container. The tool's tip goes above the aperture centre,
+// into the material tip first with the bowl of the tool facing forwards, then the bowl turns
+// towards horizontal while moving towards the far side, and the tool lifts out.
+//
+// Beyond the published skill: the insertion depth comes from the container's measured depth
+// (the original went 6.5 cm down whatever the container), and a container too shallow or too
+// narrow for the tool's head is refused with the numbers that decide it.
+#include "tooluse/perception/container.hpp"
+#include "tooluse/skills/skill.hpp"
+
+namespace tooluse::skills {
+
+struct ScoopParameters {
+  double above_height = 0.20;
+  double insert_depth = 0.065;     ///< m below the rim, at most; less when the container is shallower
+  double bottom_clearance = 0.012; ///< m kept between the tip and the measured bottom
+  double sweep = 0.05;             ///< m towards the far side while turning
+  Vector3d lift{0.04, 0.0, 0.20};  ///< from the rim centre: along the far direction, sideways, up
+  double insert_pitch = 55.0 * std::numbers::pi / 180;  ///< tip below horizontal going in
+  double scoop_pitch = 10.0 * std::numbers::pi / 180;   ///< tip above horizontal when turned
+  double min_depth = 0.02;         ///< m of insertion below which scooping is refused
+  GoalTolerances tolerances{.position = 0.005};
+  control::StopConditions above{.twist_threshold = 0.02, .activation_distance = 0.15, .on_contact = true, .timeout_seconds = 30.0};
+  control::StopConditions insert{.twist_threshold = 0.03, .activation_distance = 0.20, .timeout_seconds = 20.0};
+  control::StopConditions scoop{.twist_threshold = 0.03, .activation_distance = 0.01, .timeout_seconds = 20.0};
+  control::StopConditions lift_stop{.twist_threshold = 0.02, .activation_distance = 0.15, .timeout_seconds = 20.0};
+};
+
+struct ScoopScene {
+  perception::Rim rim;                 ///< chain root frame
+  double depth = 0;                    ///< measured from the rim to the inner bottom
+  Vector3d far_direction = Vector3d::UnitX();  ///< horizontal, from the robot across the container
+  double head_depth = 0;               ///< the tool head's depth along its opening: raised by it when turned
+};
+
+template <int N>
+auto make_scoop(const kinematics::Chain& chain, const ToolInHand& tool, const ScoopScene& scene, const ScoopParameters& p = {}) {
+  detail::require_usable(tool.features, Task::scoop);
+  detail::check_finite(scene.rim.centre, "scoop: the rim centre");
+  const auto& f = tool.features;
+  const double depth = std::min(p.insert_depth, scene.depth - p.bottom_clearance);
+  if (!(depth >= p.min_depth))
+    throw Error("scoop: the container is too shallow (" + std::to_string(scene.depth) + " m deep; the tip needs " +
+                std::to_string(p.min_depth + p.bottom_clearance) + " m)");
+  const double head = std::abs((f.tip.value - f.heel.value).dot(f.major_axis.value));
+  const double aperture = 2 * std::min(scene.rim.a, scene.rim.b);
+  if (!(aperture > std::cos(p.insert_pitch) * head + p.sweep))
+    throw Error("scoop: the aperture (" + std::to_string(aperture) + " m) is too narrow for a head " + std::to_string(head) +
+                " m long to sweep " + std::to_string(p.sweep) + " m in");
+  const Vector3d u = horizontal(scene.far_direction);
+  const Vector3d up = Vector3d::UnitZ();
+  const Matrix3d insert_R = rotation_from_x_z(std::cos(p.insert_pitch) * u - std::sin(p.insert_pitch) * up, u);
+  const Matrix3d scoop_R = rotation_from_x_z(std::cos(p.scoop_pitch) * u + std::sin(p.scoop_pitch) * up, up);
+  // the tip starts on the near side so that the sweep ends short of the far wall
+  const Vector3d in = scene.rim.centre - depth * up - 0.5 * p.sweep * u;
+  auto parameters = std::make_unique<expr::Parameters>();
+  std::vector<Goal> goals{{"above", scene.rim.centre + p.above_height * up - 0.5 * p.sweep * u, insert_R},
+                          {"insert", in, insert_R},
+                          {"scoop", in + p.sweep * u + scene.head_depth * up, scoop_R},
+                          {"lift", scene.rim.centre + p.lift.x() * u + p.lift.y() * up.cross(u) + p.lift.z() * up, scoop_R}};
+  std::vector<PhaseGoals> slots;
+  for (const auto& g : goals)
+    slots.push_back({parameters->vector(g.phase + " target", g.target), parameters->rotation(g.phase + " rotation", g.goal_R)});
+  const Vector3d tip = tool.link_p(f.tip.value);
+  const Matrix3d link_R_task = tool.link_R_task();
+  auto phase = [&](int k, const control::StopConditions& stop) {
+    return goal_phase<N>(chain, *parameters, goals[k].phase, tool.link, tip, link_R_task, slots[k], p.tolerances, stop);
+  };
+  auto a = phase(0, p.above);
+  auto b = phase(1, p.insert);
+  auto c = phase(2, p.scoop);
+  auto d = phase(3, p.lift_stop);
+  using S = control::PhaseSequence<N, decltype(a), decltype(b), decltype(c), decltype(d)>;
+  return Skill<S>{std::move(parameters), std::move(goals), S(std::move(a), std::move(b), std::move(c), std::move(d)), "container"};
+}
+
+}  // namespace tooluse::skills

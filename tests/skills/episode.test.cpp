@@ -1,0 +1,100 @@
+// Skills end to end on the bundled defaults: perception, the PR2 in Bullet, the material's own
+// success measure; and the refusals that must come with a reason instead of a run.
+#include "tooluse/skills/episode.hpp"
+#undef CHECK
+#include <catch2/catch.hpp>
+
+using namespace tooluse;
+
+namespace {
+skills::EpisodeResult scrape_default(std::uint64_t seed) {
+  const auto scene = skills::default_scene(Task::scrape);
+  skills::EpisodeOptions options;
+  options.seed = seed;
+  return skills::run_episode(Task::scrape, skills::kitchen_tool_object(scene.tool), skills::kitchen_container_object(scene.container), options);
+}
+}  // namespace
+
+TEST_CASE("a typed phase sequence drives the arm through its goals in order", "[skills]") {
+  const auto robot = kinematics::parse_urdf(robots::pr2_urdf);
+  const auto chain = kinematics::Chain::build(robot, "base_link", "r_gripper_tool_frame");
+  Eigen::Matrix<double, 8, 1> q;
+  q << 0.2, -0.5, 0.1, -1.4, -1.2, 0.0, -0.6, 0.0;
+  kinematics::ChainData<double, 8> fk(chain);
+  kinematics::forward_kinematics(chain, q, fk);
+  expr::Parameters parameters;
+  const Eigen::Vector3d p0 = fk.tip.world_p, p1 = p0 + Eigen::Vector3d(0.05, 0.0, -0.08), p2 = p1 + Eigen::Vector3d(0.0, -0.06, 0.0);
+  const Eigen::Matrix3d R = fk.tip.world_R;
+  skills::PhaseGoals g1{parameters.vector("a", p1), parameters.rotation("Ra", R)}, g2{parameters.vector("b", p2), parameters.rotation("Rb", R)};
+  const skills::GoalTolerances tol{.position = 0.003};
+  auto a = skills::goal_phase<8>(chain, parameters, "first", "r_gripper_tool_frame", Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity(), g1, tol, {});
+  auto b = skills::goal_phase<8>(chain, parameters, "second", "r_gripper_tool_frame", Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity(), g2, tol, {});
+  static_assert(std::remove_reference_t<decltype(a.controller())>::qp_rows == 6, "a goal phase is three position rows and three rotation rows");
+  control::PhaseSequence<8, decltype(a), decltype(b)> sequence(std::move(a), std::move(b));
+  control::PhaseInput<8> in;
+  control::PhaseOutput<8> out;
+  in.q = q;
+  in.q_dot_measured.setZero();
+  std::vector<Eigen::Vector3d> ends;
+  int phase = 0;
+  while (sequence.update(in, out) == control::RunnerStatus::running && in.time < 30) {
+    if (sequence.current_phase() != phase) {
+      kinematics::forward_kinematics(chain, in.q, fk);
+      ends.push_back(fk.tip.world_p);
+      phase = sequence.current_phase();
+    }
+    REQUIRE(out.command.allFinite());
+    in.q_dot_measured = out.command;
+    in.q += 0.01 * out.command;
+    in.time += 0.01;
+  }
+  kinematics::forward_kinematics(chain, in.q, fk);
+  ends.push_back(fk.tip.world_p);
+  REQUIRE(sequence.status() == control::RunnerStatus::finished);
+  REQUIRE(ends.size() == 2);
+  // each phase ends inside its dead band (per component), give or take the last ticks of motion
+  CHECK((ends[0] - p1).cwiseAbs().maxCoeff() < tol.position + 0.002);
+  CHECK((ends[1] - p2).cwiseAbs().maxCoeff() < tol.position + 0.002);
+  CHECK(sequence.log()[0].name == "first");
+  CHECK(sequence.log()[1].start_time >= sequence.log()[0].end_time);
+  CHECK(control::reached_goal(sequence.log()[1].end));
+}
+
+TEST_CASE("scraping with the bundled spatula puts the butter into the bowl", "[skills][sim]") {
+  const auto r = scrape_default(0);
+  INFO(r.reason);
+  for (const auto& p : r.phases) INFO(p.name << ": " << p.reason);
+  REQUIRE(r.phases.size() == 3);
+  CHECK(r.phases[1].reason == "contact");  // the heel came down onto the rim
+  CHECK(r.metric.value == 1.0);            // the butter is off the tool and inside the bowl
+  CHECK(r.success);
+  REQUIRE_FALSE(r.trajectory.empty());
+  for (const auto& f : r.trajectory) REQUIRE(f.q.allFinite());
+}
+
+TEST_CASE("the same seed gives the same episode", "[skills][sim][determinism]") {
+  const auto a = scrape_default(3), b = scrape_default(3);
+  REQUIRE(a.trajectory.size() == b.trajectory.size());
+  for (std::size_t i = 0; i < a.trajectory.size(); ++i) REQUIRE(a.trajectory[i] == b.trajectory[i]);
+  CHECK(a.goal_distances == b.goal_distances);
+  CHECK(a.reason == b.reason);
+}
+
+TEST_CASE("a tool with no part for the task, or a container too shallow, is refused with the reason", "[skills][sim]") {
+  SECTION("a spoon cannot cut") {
+    const auto r = skills::run_episode(Task::cut, skills::kitchen_tool_object("spoon"), std::nullopt);
+    CHECK_FALSE(r.success);
+    CHECK(r.reason.find("no part usable to cut") != std::string::npos);
+    CHECK(r.trajectory.empty());  // nothing was run
+  }
+  SECTION("a tray 1.5 cm deep is too shallow to scoop from") {
+    skills::EpisodeObject tray{"tray", make_vessel({{0, 0}, {0.10, 0}, {0.11, 0.015}}, 0.004, 48), std::nullopt};
+    const auto r = skills::run_episode(Task::scoop, skills::kitchen_tool_object("ladle"), tray);
+    CHECK_FALSE(r.success);
+    CHECK(r.reason.find("too shallow") != std::string::npos);
+  }
+  SECTION("a scoop needs a container") {
+    const auto r = skills::run_episode(Task::scoop, skills::kitchen_tool_object("ladle"), std::nullopt);
+    CHECK(r.reason.find("needs a container") != std::string::npos);
+  }
+}
