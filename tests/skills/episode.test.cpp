@@ -72,6 +72,16 @@ TEST_CASE("scraping with the bundled spatula puts the butter into the bowl", "[s
   for (const auto& f : r.trajectory) REQUIRE(f.q.allFinite());
 }
 
+TEST_CASE("cutting with the bundled chef's knife separates the block along the blade's path", "[skills][sim]") {
+  const auto scene = skills::default_scene(Task::cut);
+  const auto r = skills::run_episode(Task::cut, skills::kitchen_tool_object(scene.tool), std::nullopt);
+  INFO(r.reason);
+  REQUIRE(r.phases.size() == 3);
+  CHECK(r.phases[1].reason == "contact");  // the table stopped the blade
+  CHECK(r.metric.value == 0.0);            // no glue joint left across the blade's plane
+  CHECK(r.success);
+}
+
 TEST_CASE("the same seed gives the same episode", "[skills][sim][determinism]") {
   const auto a = scrape_default(3), b = scrape_default(3);
   REQUIRE(a.trajectory.size() == b.trajectory.size());

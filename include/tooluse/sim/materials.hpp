@@ -180,15 +180,18 @@ class CuttableBlock {
     for (int i = 0; i < static_cast<int>(parent.size()); ++i) n += find(i) == i;
     return n;
   }
-  /// Unbroken glue joints whose spheres lie on both sides of a plane (the blade's path).
-  int glue_across(const Eigen::Vector3d& plane_point, const Eigen::Vector3d& plane_normal) const {
-    int n = 0;
+  /// The sphere pairs of unbroken glue joints that lie on both sides of a plane (the blade's path).
+  std::vector<std::pair<int, int>> glue_pairs_across(const Eigen::Vector3d& plane_point, const Eigen::Vector3d& plane_normal) const {
+    std::vector<std::pair<int, int>> pairs;
     for (const Glue& g : glue_) {
       if (!g.constraint->isEnabled()) continue;
       const double sa = (position(g.a) - plane_point).dot(plane_normal), sb = (position(g.b) - plane_point).dot(plane_normal);
-      n += (sa > 0) != (sb > 0);
+      if ((sa > 0) != (sb > 0)) pairs.emplace_back(g.a, g.b);
     }
-    return n;
+    return pairs;
+  }
+  int glue_across(const Eigen::Vector3d& plane_point, const Eigen::Vector3d& plane_normal) const {
+    return static_cast<int>(glue_pairs_across(plane_point, plane_normal).size());
   }
   /// Success: no glue left across the blade's plane and the block in at least two groups.
   Metric cut(const Eigen::Vector3d& plane_point, const Eigen::Vector3d& plane_normal) const {

@@ -50,7 +50,7 @@ struct EpisodeOptions {
   ScrapeParameters scrape{};
   ScoopParameters scoop{};
   CutParameters cut{};
-  sim::GrainsOptions grains{.count = 120, .radius = 0.006};
+  sim::GrainsOptions grains{.count = 160, .radius = 0.008};
   int min_grains_held = 3;
   sim::BlockOptions block{.nx = 8, .ny = 6, .nz = 2, .radius = 0.008};
 };

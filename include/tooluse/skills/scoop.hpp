@@ -1,11 +1,13 @@
 #pragma once
-// Scoop: material is taken out of a container. The tool's tip goes above the aperture centre,
-// into the material tip first with the bowl of the tool facing forwards, then the bowl turns
-// towards horizontal while moving towards the far side, and the tool lifts out.
+// Scoop: material is taken out of a container. The tool goes above the aperture centre, into
+// the material with the bowl of the tool facing forwards, then the bowl turns towards horizontal
+// while moving towards the far side, and the tool lifts out.
 //
-// Beyond the published skill: the insertion depth comes from the container's measured depth
-// (the original went 6.5 cm down whatever the container), and a container too shallow or too
-// narrow for the tool's head is refused with the numbers that decide it.
+// Beyond the published skill: the point driven is the centre of the tool's bowl, not its tip,
+// and it goes down to the container's measured bottom (less a clearance and half the bowl's
+// depth) rather than 6.5 cm whatever the container; the bowl tilts tip-down when turned so that
+// the handle clears the near rim; a container too shallow or too narrow for the tool's head is
+// refused with the numbers that decide it.
 #include "tooluse/perception/container.hpp"
 #include "tooluse/skills/skill.hpp"
 
@@ -13,17 +15,18 @@ namespace tooluse::skills {
 
 struct ScoopParameters {
   double above_height = 0.20;
-  double insert_depth = 0.065;     ///< m below the rim, at most; less when the container is shallower
+  double insert_depth = 0.20;      ///< m below the rim at most; the measured bottom decides first
   double bottom_clearance = 0.012; ///< m kept between the tip and the measured bottom
   double sweep = 0.05;             ///< m towards the far side while turning
   Vector3d lift{0.04, 0.0, 0.20};  ///< from the rim centre: along the far direction, sideways, up
   double insert_pitch = 55.0 * std::numbers::pi / 180;  ///< tip below horizontal going in
-  double scoop_pitch = 10.0 * std::numbers::pi / 180;   ///< tip above horizontal when turned
+  double scoop_pitch = -20.0 * std::numbers::pi / 180;  ///< tip below horizontal when turned: the handle clears the rim
   double min_depth = 0.02;         ///< m of insertion below which scooping is refused
   GoalTolerances tolerances{.position = 0.005};
   control::StopConditions above{.twist_threshold = 0.02, .activation_distance = 0.15, .on_contact = true, .timeout_seconds = 30.0};
-  control::StopConditions insert{.twist_threshold = 0.03, .activation_distance = 0.20, .timeout_seconds = 20.0};
-  control::StopConditions scoop{.twist_threshold = 0.03, .activation_distance = 0.01, .timeout_seconds = 20.0};
+  // the published 0.03 ends a unit-gain approach 3 cm short, above a shallow material
+  control::StopConditions insert{.twist_threshold = 0.005, .activation_distance = 0.20, .timeout_seconds = 20.0};
+  control::StopConditions scoop{.twist_threshold = 0.01, .activation_distance = 0.01, .timeout_seconds = 20.0};
   control::StopConditions lift_stop{.twist_threshold = 0.02, .activation_distance = 0.15, .timeout_seconds = 20.0};
 };
 
@@ -39,7 +42,7 @@ auto make_scoop(const kinematics::Chain& chain, const ToolInHand& tool, const Sc
   detail::require_usable(tool.features, Task::scoop);
   detail::check_finite(scene.rim.centre, "scoop: the rim centre");
   const auto& f = tool.features;
-  const double depth = std::min(p.insert_depth, scene.depth - p.bottom_clearance);
+  const double depth = std::min(p.insert_depth, scene.depth - p.bottom_clearance - 0.5 * scene.head_depth);
   if (!(depth >= p.min_depth))
     throw Error("scoop: the container is too shallow (" + std::to_string(scene.depth) + " m deep; the tip needs " +
                 std::to_string(p.min_depth + p.bottom_clearance) + " m)");
@@ -52,20 +55,20 @@ auto make_scoop(const kinematics::Chain& chain, const ToolInHand& tool, const Sc
   const Vector3d up = Vector3d::UnitZ();
   const Matrix3d insert_R = rotation_from_x_z(std::cos(p.insert_pitch) * u - std::sin(p.insert_pitch) * up, u);
   const Matrix3d scoop_R = rotation_from_x_z(std::cos(p.scoop_pitch) * u + std::sin(p.scoop_pitch) * up, up);
-  // the tip starts on the near side so that the sweep ends short of the far wall
+  // the bowl starts on the near side so that the sweep ends short of the far wall
   const Vector3d in = scene.rim.centre - depth * up - 0.5 * p.sweep * u;
   auto parameters = std::make_unique<expr::Parameters>();
   std::vector<Goal> goals{{"above", scene.rim.centre + p.above_height * up - 0.5 * p.sweep * u, insert_R},
                           {"insert", in, insert_R},
-                          {"scoop", in + p.sweep * u + scene.head_depth * up, scoop_R},
+                          {"scoop", in + p.sweep * u + 0.5 * scene.head_depth * up, scoop_R},
                           {"lift", scene.rim.centre + p.lift.x() * u + p.lift.y() * up.cross(u) + p.lift.z() * up, scoop_R}};
   std::vector<PhaseGoals> slots;
   for (const auto& g : goals)
     slots.push_back({parameters->vector(g.phase + " target", g.target), parameters->rotation(g.phase + " rotation", g.goal_R)});
-  const Vector3d tip = tool.link_p(f.tip.value);
+  const Vector3d centre = tool.link_p(f.action_centre.value);
   const Matrix3d link_R_task = tool.link_R_task();
   auto phase = [&](int k, const control::StopConditions& stop) {
-    return goal_phase<N>(chain, *parameters, goals[k].phase, tool.link, tip, link_R_task, slots[k], p.tolerances, stop);
+    return goal_phase<N>(chain, *parameters, goals[k].phase, tool.link, centre, link_R_task, slots[k], p.tolerances, stop);
   };
   auto a = phase(0, p.above);
   auto b = phase(1, p.insert);
