@@ -59,7 +59,7 @@ add_library(tooluse_mesh INTERFACE)
 target_link_libraries(tooluse_mesh INTERFACE tooluse_core assimp::assimp)
 
 add_library(tooluse_io INTERFACE)
-target_link_libraries(tooluse_io INTERFACE tooluse_core nlohmann_json::nlohmann_json PkgConfig::STB)
+target_link_libraries(tooluse_io INTERFACE tooluse_core nlohmann_json::nlohmann_json PkgConfig::STB PkgConfig::CAIRO)
 
 add_library(tooluse_tooluse INTERFACE)
 foreach(c IN LISTS tooluse_components)

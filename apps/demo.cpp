@@ -9,7 +9,6 @@
 
 #include "tooluse/geometry/kitchen.hpp"
 #include "tooluse/geometry/scanner.hpp"
-#include "tooluse/io/episode_json.hpp"
 #include "tooluse/io/features_json.hpp"
 #include "tooluse/io/features_picture.hpp"
 #include "tooluse/io/fit_json.hpp"
@@ -73,8 +72,7 @@ int main(int argc, char** argv) {
     std::filesystem::create_directories(out_dir);
     out_dir = std::filesystem::absolute(out_dir).lexically_normal().string();
     std::printf("tooluse demo: superquadric recovery under the EMS protocol (%d random shapes per\n"
-                "condition, fixed seeds), perception of every bundled tool and container, then the scrape,\n"
-                "scoop and cut skills on the simulated PR2 with their bundled scenes.\n\n", cases);
+                "condition, fixed seeds) and perception of every bundled tool and container.\n\n", cases);
     std::printf("%-24s %8s %10s %12s\n", "condition", "success", "median ms", "mean error");
     nlohmann::json results = nlohmann::json::array();
     for (const auto condition : {sq::RecoveryCondition::complete, sq::RecoveryCondition::partial,
@@ -113,28 +111,11 @@ int main(int argc, char** argv) {
                   times[times.size() / 2], error_sum / cases);
     }
     const nlohmann::json perception = perception_stage(out_dir);
-    nlohmann::json episodes = nlohmann::json::array();
-    std::printf("\nskills on the simulated PR2 (bundled scenes):\n");
-    for (const tooluse::Task task : tooluse::kAllTasks) {
-      namespace sk = tooluse::skills;
-      const auto scene = sk::default_scene(task);
-      std::optional<sk::EpisodeObject> container;
-      if (task != tooluse::Task::cut) container = sk::kitchen_container_object(scene.container);
-      const sk::EpisodeResult r = sk::run_episode(task, sk::kitchen_tool_object(scene.tool), container);
-      const std::string dir = out_dir + "/" + std::string(tooluse::to_string(task));
-      std::filesystem::create_directories(dir);
-      std::ofstream(dir + "/result.json") << tooluse::io::to_json(r).dump(2) << '\n';
-      tooluse::io::write_trajectory_csv(dir + "/trajectory.csv", r);
-      std::printf("  %-6s %-13s %-11s %-7s %s (%.1f s simulated in %.1f s)\n", std::string(tooluse::to_string(task)).c_str(),
-                  r.tool.c_str(), r.container.c_str(), r.success ? "SUCCESS" : "FAILURE", r.reason.c_str(), r.sim_time_s, r.wall_time_s);
-      episodes.push_back(tooluse::io::to_json(r));
-    }
-    std::ofstream(out_dir + "/results.json") << nlohmann::json{{"fits", results}, {"perception", perception}, {"skills", episodes}}.dump(1) << '\n';
+    std::ofstream(out_dir + "/results.json") << nlohmann::json{{"fits", results}, {"perception", perception}}.dump(1) << '\n';
     std::printf("\nresults:  %s/results.json\npictures: %s/fit_*.png (blue: cloud, orange: fitted surface)\n"
                 "          %s/tool_*.png, container_*.png (parts and fitted shapes; grasp blue, tip red, heel orange,\n"
-                "          action centre green, blade magenta; rim red, aperture green, bottom orange)\n"
-                "skills:   %s/{scrape,scoop,cut}/result.json and trajectory.csv (joint trajectory, replayable)\n",
-                out_dir.c_str(), out_dir.c_str(), out_dir.c_str(), out_dir.c_str());
+                "          action centre green, blade magenta; rim red, aperture green, bottom orange)\n",
+                out_dir.c_str(), out_dir.c_str(), out_dir.c_str());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 1;

@@ -5,6 +5,9 @@
 //   tooluse features container CLOUD [--query X Y Z] [--json] [--picture FILE.png]
 //   tooluse run --task scrape|scoop|cut [--tool MESH|NAME] [--container MESH|NAME]
 //               [--tool-cloud CLOUD] [--container-cloud CLOUD] [--seed N] [--json] [--out DIR]
+//               [--no-pictures] [--replay TRAJECTORY.csv]
+//   tooluse trials --task T --tools LIST --containers LIST [--seeds K] [--shard I/N] --out F.jsonl
+//   tooluse report F.jsonl... [--picture HEAT.png]
 // CLOUD is a PLY, PCD or XYZ file in metres, or kitchen:NAME for a bundled procedural object
 // (scanned by the simulated depth camera, or sampled whole with --complete).
 #include <CLI/CLI.hpp>
@@ -20,7 +23,7 @@
 #include "tooluse/geometry/kitchen.hpp"
 #include "tooluse/geometry/scanner.hpp"
 #include "tooluse/geometry/mesh_io.hpp"
-#include "tooluse/io/episode_json.hpp"
+#include "commands.hpp"
 #include "tooluse/io/features_json.hpp"
 #include "tooluse/io/features_picture.hpp"
 #include "tooluse/io/fit_json.hpp"
@@ -32,53 +35,6 @@
 namespace sq = tooluse::superquadric;
 
 namespace {
-
-/// A bundled procedural object by name, or a mesh file (STL, OBJ, PLY, DAE; metres).
-tooluse::skills::EpisodeObject episode_object(const std::string& source, bool tool, const std::string& cloud) {
-  tooluse::skills::EpisodeObject o;
-  const std::vector<std::string> names = tool ? tooluse::kitchen_tool_names() : tooluse::kitchen_container_names();
-  const bool bundled = std::find(names.begin(), names.end(), source) != names.end();
-  if (bundled) {
-    o = tool ? tooluse::skills::kitchen_tool_object(source) : tooluse::skills::kitchen_container_object(source);
-  } else {
-    o.name = std::filesystem::path(source).stem().string();
-    o.mesh = tooluse::load_mesh(source);
-  }
-  if (!cloud.empty()) o.cloud = tooluse::load_point_cloud(cloud);
-  return o;
-}
-
-int run_episode_command(const std::string& task_name, std::string tool, std::string container, const std::string& tool_cloud,
-                        const std::string& container_cloud, std::uint64_t seed, bool json, const std::string& out_dir) {
-  namespace sk = tooluse::skills;
-  const tooluse::Task task = tooluse::parse_task(task_name);
-  const auto scene = sk::default_scene(task);
-  if (tool.empty()) tool = scene.tool;
-  if (container.empty() && task != tooluse::Task::cut) container = scene.container;
-  sk::EpisodeOptions options;
-  options.seed = seed;
-  std::optional<sk::EpisodeObject> c;
-  if (task != tooluse::Task::cut) c = episode_object(container, false, container_cloud);
-  const sk::EpisodeResult r = sk::run_episode(task, episode_object(tool, true, tool_cloud), c, options);
-  const nlohmann::json j = tooluse::io::to_json(r);
-  if (!out_dir.empty()) {
-    std::filesystem::create_directories(out_dir);
-    std::ofstream(std::filesystem::path(out_dir) / "result.json") << j.dump(2) << '\n';
-    tooluse::io::write_trajectory_csv((std::filesystem::path(out_dir) / "trajectory.csv").string(), r);
-  }
-  if (json) {
-    std::cout << j.dump(2) << '\n';
-  } else {
-    std::printf("%s with %s%s%s: %s\n  %s\n", task_name.c_str(), r.tool.c_str(), task == tooluse::Task::cut ? "" : " in ",
-                task == tooluse::Task::cut ? "" : r.container.c_str(), r.success ? "SUCCESS" : "FAILURE", r.reason.c_str());
-    for (const auto& p : r.phases)
-      std::printf("  phase %-13s %6.2f s to %6.2f s  %s (goal %.1f mm away)\n", p.name.c_str(), p.start_time, p.end_time, p.reason.c_str(),
-                  1e3 * p.final_distance);
-    std::printf("  %.1f s simulated in %.1f s (perception %.0f ms)\n", r.sim_time_s, r.wall_time_s, r.perception_ms);
-    if (!out_dir.empty()) std::printf("  wrote %s/result.json and %s/trajectory.csv\n", out_dir.c_str(), out_dir.c_str());
-  }
-  return r.success ? 0 : 3;
-}
 
 int run_fit(const std::string& cloud_path, const std::string& model, bool json, const std::string& surface,
             std::uint64_t seed) {
@@ -227,17 +183,31 @@ int main(int argc, char** argv) {
   fit->add_option("--seed", seed, "seed of the deterministic subsampling")->capture_default_str();
 
   auto* run = app.add_subcommand("run", "run a skill on the simulated PR2 (without --tool/--container: the task's bundled scene)");
-  std::string run_task = "scrape", run_tool, run_container, run_tool_cloud, run_container_cloud, run_out;
-  std::uint64_t run_seed = 0;
-  bool run_json = false;
-  run->add_option("--task", run_task, "the skill")->check(CLI::IsMember({"scrape", "scoop", "cut"}))->capture_default_str();
-  run->add_option("--tool", run_tool, "tool mesh (STL, OBJ, PLY, DAE; metres) or a bundled tool's name");
-  run->add_option("--container", run_container, "container mesh or a bundled container's name");
-  run->add_option("--tool-cloud", run_tool_cloud, "the tool's point cloud, in the mesh's frame (default: scanned)");
-  run->add_option("--container-cloud", run_container_cloud, "the container's point cloud, in the mesh's frame (default: scanned)");
-  run->add_option("--seed", run_seed, "seed of the scanner's noise")->capture_default_str();
-  run->add_flag("--json", run_json, "print the result as JSON");
-  run->add_option("--out", run_out, "write result.json and trajectory.csv here");
+  RunArguments ra;
+  run->add_option("--task", ra.task, "the skill")->check(CLI::IsMember({"scrape", "scoop", "cut"}))->capture_default_str();
+  run->add_option("--tool", ra.tool, "tool mesh (STL, OBJ, PLY, DAE; metres) or a bundled tool's name");
+  run->add_option("--container", ra.container, "container mesh or a bundled container's name");
+  run->add_option("--tool-cloud", ra.tool_cloud, "the tool's point cloud, in the mesh's frame (default: scanned)");
+  run->add_option("--container-cloud", ra.container_cloud, "the container's point cloud, in the mesh's frame (default: scanned)");
+  run->add_option("--seed", ra.seed, "seed of the scanner's noise")->capture_default_str();
+  run->add_flag("--json", ra.json, "print the result as JSON");
+  run->add_option("--out", ra.out_dir, "write result.json, trajectory.csv and the pictures here");
+  run->add_flag("!--no-pictures", ra.pictures, "with --out: no scene pictures and no goal-distance plot");
+  run->add_option("--replay", ra.replay, "play this trajectory CSV (as written by --out) instead of the skill");
+
+  auto* trials = app.add_subcommand("trials", "run a sweep of episodes: every tool with every container and seed, one JSON line each");
+  TrialsArguments ta;
+  trials->add_option("--task", ta.task, "the skill")->check(CLI::IsMember({"scrape", "scoop", "cut"}))->required();
+  trials->add_option("--tools", ta.tools, "comma-separated mesh files, folders of them, bundled names, or 'kitchen'")->required();
+  trials->add_option("--containers", ta.containers, "the same for containers (default: kitchen; cut needs none)");
+  trials->add_option("--seeds", ta.seeds, "seeds 0..K-1 per pair")->capture_default_str();
+  trials->add_option("--shard", ta.shard, "I/N: run only trials I, I+N, I+2N, ... (0 <= I < N), for parallel jobs");
+  trials->add_option("--out", ta.out, "results file, one JSON line per trial (default: standard output)");
+
+  auto* report = app.add_subcommand("report", "success tables (Markdown) and heat maps (PNG) from trial results");
+  ReportArguments rep;
+  report->add_option("RESULTS", rep.inputs, "JSON-lines files written by tooluse trials")->required()->check(CLI::ExistingFile);
+  report->add_option("--picture", rep.picture, "heat map file (default: the first input's name with .png)");
 
   auto* features = app.add_subcommand("features", "perceive a tool's or a container's features from its cloud");
   features->require_subcommand(1);
@@ -259,8 +229,9 @@ int main(int argc, char** argv) {
 
   CLI11_PARSE(app, argc, argv);
   try {
-    if (run->parsed())
-      return run_episode_command(run_task, run_tool, run_container, run_tool_cloud, run_container_cloud, run_seed, run_json, run_out);
+    if (run->parsed()) return run_episode_command(ra);
+    if (trials->parsed()) return run_trials_command(ta);
+    if (report->parsed()) return run_report_command(rep);
     if (fit->parsed()) return run_fit(cloud_path, model, json, surface, seed);
     if (tool->parsed()) return run_tool_features(cloud_path, task, json, picture, complete);
     if (container->parsed()) return run_container_features(cloud_path, query, json, picture, complete);

@@ -48,6 +48,9 @@ macro(tooluse_find_dependencies)
       if(NOT TARGET PkgConfig::STB)
         pkg_check_modules(STB REQUIRED IMPORTED_TARGET GLOBAL stb)   # stb_image_write for PNGs
       endif()
+      if(NOT TARGET PkgConfig::CAIRO)
+        pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET GLOBAL cairo)   # charts with text
+      endif()
     endif()
   endforeach()
 endmacro()

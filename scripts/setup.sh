@@ -18,7 +18,7 @@ packages=(
   build-essential cmake pkg-config lld
   libeigen3-dev libceres-dev liburdfdom-dev liburdfdom-headers-dev
   libpcl-dev libbullet-dev libbullet-extras-dev
-  catch2 libbenchmark-dev libcli11-dev nlohmann-json3-dev libstb-dev libassimp-dev libnanoflann-dev
+  catch2 libbenchmark-dev libcli11-dev nlohmann-json3-dev libstb-dev libcairo2-dev libassimp-dev libnanoflann-dev parallel
   liborocos-kdl-dev libalglib-dev   # peers measured by tests and benchmarks only
 )
 
@@ -55,10 +55,28 @@ case "$cmd" in
   deps)
     install_deps ;;
   demo)
+    # The numbered examples in order (fit, controller, tool and container features, then scrape,
+    # scoop and cut on the simulated PR2), then the demo's tables; everything lands in --out.
+    out="tooluse-demo"
+    while [ $# -gt 0 ]; do
+      case "$1" in --out) out="$2"; shift 2 ;; *) echo "usage: scripts/setup.sh demo [--out DIR]" >&2; exit 2 ;; esac
+    done
     install_deps
-    configure "$build" Release -DTOOLUSE_BUILD_TESTS=OFF
-    cmake --build "$build" -j"$jobs" --target tooluse_demo
-    "$build/apps/tooluse_demo" "$@" ;;
+    configure "$build" Release -DTOOLUSE_BUILD_TESTS=OFF -DTOOLUSE_BUILD_BENCHMARKS=OFF
+    examples=(01_fit_superquadric 02_reach_with_the_controller 03_tool_features 04_container_features 05_scrape 06_scoop 07_cut)
+    cmake --build "$build" -j"$jobs" --target tooluse_demo "${examples[@]}"
+    mkdir -p "$out"
+    out="$(cd "$out" && pwd)"
+    status=0
+    for e in "${examples[@]}"; do
+      echo; echo "== examples/$e.cpp"
+      (cd "$out" && "$build/examples/$e") || { echo "tooluse: $e exited with $?"; status=1; }
+    done
+    echo; echo "== the demo's tables"
+    "$build/apps/tooluse_demo" --out "$out" || status=1
+    echo; echo "tooluse: pictures and results are in $out (05_scrape/, 06_scoop/, 07_cut_*/: a picture at the end of"
+    echo "         every phase and goal_distance.png; fit_*.png, tool_*.png, container_*.png: fits and features)"
+    exit $status ;;
   test)
     sanitize=1
     for a in "$@"; do [ "$a" = "--no-sanitize" ] && sanitize=0; done
@@ -68,8 +86,10 @@ case "$cmd" in
     cmake --build "$build" -j"$jobs"
     run_tests "$build" "release"
     if [ "$sanitize" -eq 1 ]; then
-      # RelWithDebInfo: sanitizers need no -O0, and Eigen at -O0 is tens of times slower.
-      configure "$build-asan" RelWithDebInfo -DTOOLUSE_BUILD_TESTS=ON -DTOOLUSE_SANITIZE=ON \
+      # -O2: Eigen at -O0 is tens of times slower. -g1: line tables are all a sanitizer report
+      # needs, and full debug info doubles the compile and link time of these translation units.
+      configure "$build-asan" RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG" \
+        -DTOOLUSE_BUILD_TESTS=ON -DTOOLUSE_SANITIZE=ON \
         -DTOOLUSE_BUILD_BENCHMARKS=OFF -DTOOLUSE_BUILD_EXAMPLES=OFF
       cmake --build "$build-asan" -j"$jobs"
       ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \

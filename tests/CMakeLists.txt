@@ -28,7 +28,7 @@ tooluse_add_test(NAME test_perception_geometry SOURCES perception/geometry.test.
 tooluse_add_test(NAME test_perception_tools SOURCES perception/tool_features.test.cpp LINK tooluse::perception)
 tooluse_add_test(NAME test_perception_containers SOURCES perception/container_features.test.cpp LINK tooluse::perception)
 tooluse_add_test(NAME test_perception_assets SOURCES perception/ycb.test.cpp LINK tooluse::perception tooluse::mesh ASSETS)
-tooluse_add_test(NAME test_skills SOURCES skills/episode.test.cpp LINK tooluse::skills)
+tooluse_add_test(NAME test_skills SOURCES skills/episode.test.cpp skills/outputs.test.cpp LINK tooluse::skills tooluse::io)
 
 # Kinematics against KDL (a test-only oracle) and the expression language against finite
 # differences and ceres::Jet.
@@ -46,6 +46,8 @@ tooluse_add_test(NAME test_control_no_allocation SOURCES control/no_allocation.t
 tooluse_add_test(NAME test_sim SOURCES sim/sim.test.cpp LINK tooluse::sim tooluse::kinematics)
 tooluse_add_test(NAME test_sim_assets SOURCES sim/real_pr2.test.cpp LINK tooluse::sim tooluse::kinematics tooluse::mesh ASSETS)
 
+# Compile-time and packaging checks do not depend on the sanitizers: the sanitizer build skips them.
+if(NOT TOOLUSE_SANITIZE)
 # Misused expressions fail to compile with a message that says what was expected.
 add_executable(tooluse_expr_misuse EXCLUDE_FROM_ALL expr/misuse/scalar_plus_vector.cpp)
 target_link_libraries(tooluse_expr_misuse PRIVATE tooluse::kinematics)
@@ -53,14 +55,25 @@ add_test(NAME expr_misuse_is_explained
          COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target tooluse_expr_misuse)
 set_tests_properties(expr_misuse_is_explained PROPERTIES LABELS "build" TIMEOUT 600
   PASS_REGULAR_EXPRESSION "adds two expressions with the same number of rows")
+endif()
 
 # The command-line program, run as a user runs it.
 if(TARGET tooluse_cli)
   tooluse_add_test(NAME test_cli SOURCES apps/cli.test.cpp LINK tooluse::fit tooluse::io)
   target_compile_definitions(test_cli PRIVATE TOOLUSE_CLI="$<TARGET_FILE:tooluse_cli>")
   add_dependencies(test_cli tooluse_cli)
+  # A sweep as users run one on a workstation: shards under GNU parallel, merged, reported.
+  find_program(TOOLUSE_GNU_PARALLEL parallel)
+  if(TOOLUSE_GNU_PARALLEL)
+    add_test(NAME sweep_under_gnu_parallel
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/sweep_parallel.sh $<TARGET_FILE:tooluse_cli> ${CMAKE_CURRENT_BINARY_DIR}/sweep)
+    set_tests_properties(sweep_under_gnu_parallel PROPERTIES TIMEOUT 900 PASS_REGULAR_EXPRESSION "sweep under GNU parallel: ok")
+  else()
+    message(STATUS "tooluse: sweep_under_gnu_parallel not registered: GNU parallel not found")
+  endif()
 endif()
 
+if(NOT TOOLUSE_SANITIZE)
 # Every public header compiles on its own: one generated translation unit per header.
 file(GLOB_RECURSE tooluse_public_headers RELATIVE "${PROJECT_SOURCE_DIR}/include"
      CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/include/tooluse/*.hpp")
@@ -86,3 +99,4 @@ add_test(NAME consumer_find_package
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer -DCXX=${CMAKE_CXX_COMPILER}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
 set_tests_properties(consumer_find_package PROPERTIES LABELS "install" TIMEOUT 900)
+endif()

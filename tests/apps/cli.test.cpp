@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 #include <array>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -118,4 +119,57 @@ TEST_CASE("tooluse features fails clearly on bad input", "[cli][perception][erro
   CHECK(plate.exit_code == 1);
   CHECK(plate.out.find("holds nothing") != std::string::npos);
   std::remove("cli_flat.xyz");
+}
+
+TEST_CASE("tooluse run, trials and report explain bad input", "[cli][skills]") {
+  SECTION("a tool that is neither a file nor a bundled name") {
+    const Run r = run("run --task cut --tool no_such_knife.stl");
+    CHECK(r.exit_code == 1);
+    CHECK_THAT(r.out, Catch::Contains("neither a file nor a bundled tool") && Catch::Contains("chef_knife"));
+  }
+  SECTION("a replay file that is not a trajectory") {
+    std::ofstream("cli_bad_trajectory.csv") << "time,a\n0,zero\n";
+    const Run r = run("run --task cut --replay cli_bad_trajectory.csv");
+    CHECK(r.exit_code == 1);
+    CHECK_THAT(r.out, Catch::Contains("line 2: 'zero' in column 'a' is not a finite number"));
+  }
+  SECTION("a shard that does not exist") {
+    const Run r = run("trials --task cut --tools chef_knife --shard 2/2");
+    CHECK(r.exit_code == 1);
+    CHECK_THAT(r.out, Catch::Contains("--shard must be I/N with 0 <= I < N"));
+  }
+  SECTION("a folder without meshes") {
+    std::filesystem::create_directories("cli_empty_folder");
+    const Run r = run("trials --task scrape --tools cli_empty_folder --containers bowl");
+    CHECK(r.exit_code == 1);
+    CHECK_THAT(r.out, Catch::Contains("holds no mesh files"));
+  }
+  SECTION("results that are not JSON lines") {
+    std::ofstream("cli_bad_results.jsonl") << "{\"task\":\"cut\",\"tool\":\"a\",\"container\":\"block\",\"success\":true}\nnot json\n";
+    const Run r = run("report cli_bad_results.jsonl");
+    CHECK(r.exit_code == 1);
+    CHECK_THAT(r.out, Catch::Contains("line 2 is not JSON"));
+  }
+}
+
+TEST_CASE("tooluse report counts successes per tool and container", "[cli][skills]") {
+  // hand-written results: the table must add them up exactly
+  {
+    std::ofstream out("cli_results.jsonl");
+    out << R"({"task":"scrape","tool":"spatula","container":"bowl","success":true})" << '\n'
+        << R"({"task":"scrape","tool":"spatula","container":"bowl","success":false})" << '\n'
+        << R"({"task":"scrape","tool":"spatula","container":"mug","success":true})" << '\n'
+        << R"({"task":"scrape","tool":"knife","container":"bowl","success":false})" << '\n';
+  }
+  const Run r = run("report cli_results.jsonl --picture cli_results_map.png");
+  INFO(r.out);
+  REQUIRE(r.exit_code == 0);
+  CHECK_THAT(r.out, Catch::Contains("| tool | bowl | mug | all |"));
+  CHECK_THAT(r.out, Catch::Contains("| spatula | 1/2 | 1/1 | 2/3 |"));
+  CHECK_THAT(r.out, Catch::Contains("| knife | 0/1 | - | 0/1 |"));
+  CHECK_THAT(r.out, Catch::Contains("2 of 4 trials succeeded (50 %)"));
+  std::ifstream png("cli_results_map.png", std::ios::binary);
+  char sig[4] = {};
+  png.read(sig, 4);
+  CHECK(std::string(sig + 1, 3) == "PNG");
 }

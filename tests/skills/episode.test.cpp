@@ -1,5 +1,6 @@
 // Skills end to end on the bundled defaults: perception, the PR2 in Bullet, the material's own
 // success measure; and the refusals that must come with a reason instead of a run.
+#include "tooluse/io/episode_json.hpp"
 #include "tooluse/skills/episode.hpp"
 #undef CHECK
 #include <catch2/catch.hpp>
@@ -82,12 +83,27 @@ TEST_CASE("cutting with the bundled chef's knife separates the block along the b
   CHECK(r.success);
 }
 
-TEST_CASE("the same seed gives the same episode", "[skills][sim][determinism]") {
+TEST_CASE("scooping with the bundled ladle lifts grains out of the bowl", "[skills][sim]") {
+  const auto scene = skills::default_scene(Task::scoop);
+  const auto r = skills::run_episode(Task::scoop, skills::kitchen_tool_object(scene.tool), skills::kitchen_container_object(scene.container));
+  INFO(r.reason);
+  REQUIRE(r.phases.size() == 4);
+  for (const auto& p : r.phases) CHECK(p.reached);
+  // grains counted by the simulation above the rim after the lift and the settling second
+  CHECK(r.metric.value >= r.metric.threshold);
+  CHECK(r.success);
+  REQUIRE(r.snapshots.size() == 5);  // one per phase, one settled
+  CHECK(r.snapshots.back().material.size() == static_cast<std::size_t>(skills::EpisodeOptions{}.grains.count));
+}
+
+TEST_CASE("the same seed gives the same episode and the same JSON", "[skills][sim][determinism]") {
   const auto a = scrape_default(3), b = scrape_default(3);
   REQUIRE(a.trajectory.size() == b.trajectory.size());
   for (std::size_t i = 0; i < a.trajectory.size(); ++i) REQUIRE(a.trajectory[i] == b.trajectory[i]);
   CHECK(a.goal_distances == b.goal_distances);
-  CHECK(a.reason == b.reason);
+  auto ja = io::to_json(a), jb = io::to_json(b);
+  for (auto* j : {&ja, &jb}) j->erase("wall_time_s"), j->erase("perception_ms");  // the only wall-clock fields
+  CHECK(ja.dump() == jb.dump());
 }
 
 TEST_CASE("a tool with no part for the task, or a container too shallow, is refused with the reason", "[skills][sim]") {

@@ -198,6 +198,19 @@ struct PhaseLogEntry {
   int ticks = 0;
   int relaxed_ticks = 0;
   double max_compute_seconds = 0;
+
+  /// Books one tick of the phase; true when the phase ended on it.
+  template <class Output>
+  bool record(const Output& out, PhaseEnd tick_end, double time) {
+    ++ticks;
+    relaxed_ticks += out.controller_status == ControllerStatus::relaxed;
+    max_compute_seconds = std::max(max_compute_seconds, out.compute_seconds);
+    final_goal_distance = out.goal_distance;
+    if (tick_end == PhaseEnd::running) return false;
+    end = tick_end;
+    end_time = time;
+    return true;
+  }
 };
 
 enum class RunnerStatus : std::uint8_t { running, finished, failed };
@@ -230,14 +243,7 @@ class PhaseRunner {
       started_ = true;
     }
     const PhaseEnd end = phases_[current_]->update(in, out);
-    PhaseLogEntry& entry = log_[current_];
-    ++entry.ticks;
-    entry.relaxed_ticks += out.controller_status == ControllerStatus::relaxed;
-    entry.max_compute_seconds = std::max(entry.max_compute_seconds, out.compute_seconds);
-    entry.final_goal_distance = out.goal_distance;
-    if (end == PhaseEnd::running) return status_;
-    entry.end = end;
-    entry.end_time = in.time;
+    if (!log_[current_].record(out, end, in.time)) return status_;
     out.command.setZero(in.q.size());  // the next phase commands from the next tick on
     started_ = false;
     if (!reached_goal(end) && options_.stop_on_failure) return status_ = RunnerStatus::failed;

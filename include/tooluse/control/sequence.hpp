@@ -37,14 +37,7 @@ class PhaseSequence {
       }
       end = phase.update(in, out);
     });
-    PhaseLogEntry& entry = log_[current_];
-    ++entry.ticks;
-    entry.relaxed_ticks += out.controller_status == ControllerStatus::relaxed;
-    entry.max_compute_seconds = std::max(entry.max_compute_seconds, out.compute_seconds);
-    entry.final_goal_distance = out.goal_distance;
-    if (end == PhaseEnd::running) return status_;
-    entry.end = end;
-    entry.end_time = in.time;
+    if (!log_[current_].record(out, end, in.time)) return status_;
     out.command.setZero(in.q.size());  // the next phase commands from the next tick on
     started_ = false;
     if (!reached_goal(end)) return status_ = RunnerStatus::failed;

@@ -1,8 +1,10 @@
 #pragma once
 // An episode's result as JSON, and its joint trajectory as CSV (a header of joint names, a time
 // column, one row per recorded frame: enough to replay it on a robot).
+#include <charconv>
 #include <fstream>
 #include <iomanip>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 #include "tooluse/core/error.hpp"
@@ -28,6 +30,7 @@ inline nlohmann::json to_json(const skills::EpisodeResult& r) {
   j["wall_time_s"] = r.wall_time_s;
   j["perception_ms"] = r.perception_ms;
   j["warnings"] = r.warnings;
+  j["replayed"] = r.replayed;
   return j;
 }
 
@@ -44,6 +47,52 @@ inline void write_trajectory_csv(const std::string& path, const skills::EpisodeR
     out << '\n';
   }
   if (!out) throw Error("writing trajectory '" + path + "' failed");
+}
+
+/// Reads what write_trajectory_csv wrote (or any CSV with a `time` column first and one column per
+/// joint, named in the header). Errors name the file, the line and what is wrong.
+inline skills::JointTrajectory read_trajectory_csv(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw Error("cannot read trajectory '" + path + "'");
+  skills::JointTrajectory t;
+  std::string line;
+  auto split = [](const std::string& s) {
+    std::vector<std::string> cells;
+    std::stringstream ss(s);
+    for (std::string cell; std::getline(ss, cell, ',');) cells.push_back(cell);
+    if (!s.empty() && s.back() == ',') cells.emplace_back();
+    return cells;
+  };
+  if (!std::getline(in, line)) throw Error("trajectory '" + path + "' is empty");
+  if (!line.empty() && line.back() == '\r') line.pop_back();
+  auto header = split(line);
+  if (header.size() < 2 || header.front() != "time")
+    throw Error("trajectory '" + path + "': the header must start with 'time' and name at least one joint");
+  t.joint_names.assign(header.begin() + 1, header.end());
+  for (int number = 2; std::getline(in, line); ++number) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty()) continue;
+    const auto cells = split(line);
+    if (cells.size() != header.size())
+      throw Error("trajectory '" + path + "' line " + std::to_string(number) + ": " + std::to_string(cells.size()) + " values, the header has " +
+                  std::to_string(header.size()));
+    Eigen::VectorXd row(static_cast<Eigen::Index>(cells.size()));
+    for (std::size_t c = 0; c < cells.size(); ++c) {
+      double v = 0;
+      const char* b = cells[c].data();
+      const auto [end, ec] = std::from_chars(b, b + cells[c].size(), v);
+      if (ec != std::errc() || end != b + cells[c].size() || !std::isfinite(v))
+        throw Error("trajectory '" + path + "' line " + std::to_string(number) + ": '" + cells[c] + "' in column '" + header[c] +
+                    "' is not a finite number");
+      row[static_cast<Eigen::Index>(c)] = v;
+    }
+    if (!t.times.empty() && !(row[0] > t.times.back()))
+      throw Error("trajectory '" + path + "' line " + std::to_string(number) + ": time does not increase");
+    t.times.push_back(row[0]);
+    t.positions.push_back(row.tail(row.size() - 1));
+  }
+  if (t.times.empty()) throw Error("trajectory '" + path + "' has a header but no rows");
+  return t;
 }
 
 }  // namespace tooluse::io

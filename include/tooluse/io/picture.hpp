@@ -49,6 +49,32 @@ class Picture {
     }
   }
 
+  /// Shaded balls of `radius` metres, hidden where something nearer was drawn.
+  void draw_spheres(const Points3& centres, double radius, Rgb colour) {
+    const double r_px = std::max(radius * pixels_per_metre_, 1.0);
+    const int reach = static_cast<int>(std::ceil(r_px));
+    for (Eigen::Index i = 0; i < centres.cols(); ++i) {
+      const Eigen::Vector3d c = project(centres.col(i));
+      for (int dy = -reach; dy <= reach; ++dy)
+        for (int dx = -reach; dx <= reach; ++dx) {
+          const double d2 = (dx * dx + dy * dy) / (r_px * r_px);
+          if (d2 > 1.0) continue;
+          const double h = std::sqrt(1.0 - d2), light = 0.35 + 0.65 * h;
+          const Rgb shaded = {static_cast<unsigned char>(colour[0] * light), static_cast<unsigned char>(colour[1] * light),
+                              static_cast<unsigned char>(colour[2] * light)};
+          plot(static_cast<int>(c.x()) + dx, static_cast<int>(c.y()) + dy, c.z() - radius * h, shaded);
+        }
+    }
+  }
+  /// A rod from a to b, `radius` metres thick (a robot link in a sketch).
+  void draw_rod(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double radius, Rgb colour) {
+    const int n = std::clamp(static_cast<int>(std::ceil((b - a).norm() / (0.5 * radius))), 1, 10000);
+    Points3 centres(3, n + 1);
+    for (int k = 0; k <= n; ++k) centres.col(k) = a + (b - a) * (double(k) / n);
+    draw_spheres(centres, radius, colour);
+  }
+  double pixels_per_metre() const { return pixels_per_metre_; }
+
   /// Flat-shaded triangles lit from the viewer.
   void draw_mesh(const TriangleMesh& mesh, Rgb colour) {
     for (Eigen::Index f = 0; f < mesh.faces.cols(); ++f) {

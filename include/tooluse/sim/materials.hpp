@@ -200,6 +200,11 @@ class CuttableBlock {
     return {"glue joints left across the cut", static_cast<double>(across), 0.0, ok};
   }
   const std::vector<btRigidBody*>& spheres() const { return spheres_; }
+  std::vector<Eigen::Vector3d> positions() const {
+    std::vector<Eigen::Vector3d> out;
+    for (const btRigidBody* b : spheres_) out.push_back(to_eigen(b->getWorldTransform().getOrigin()));
+    return out;
+  }
 
  private:
   struct Glue {

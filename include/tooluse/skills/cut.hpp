@@ -42,23 +42,10 @@ auto make_cut(const kinematics::Chain& chain, const ToolInHand& tool, const CutS
   const double tip_ahead = (f.tip.value - f.blade_point.value).dot(f.blade_direction.value);
   const double reach = p.full_edge_fraction * std::max(0.0, tip_ahead);
   const Vector3d down_at = scene.target + std::max(0.0, 0.5 * scene.length + p.overhang - reach) * u;
-  auto parameters = std::make_unique<expr::Parameters>();
   std::vector<Goal> goals{{"above", down_at + p.above_height * up, goal_R},
                           {"cut", down_at - p.press * up, goal_R},
                           {"pull", down_at - p.press * up - p.pull_length * u, goal_R}};
-  std::vector<PhaseGoals> slots;
-  for (const auto& g : goals)
-    slots.push_back({parameters->vector(g.phase + " target", g.target), parameters->rotation(g.phase + " rotation", g.goal_R)});
-  const Vector3d blade = tool.link_p(f.blade_point.value);
-  const Matrix3d link_R_task = tool.link_R_task();
-  auto phase = [&](int k, const control::StopConditions& stop) {
-    return goal_phase<N>(chain, *parameters, goals[k].phase, tool.link, blade, link_R_task, slots[k], p.tolerances, stop);
-  };
-  auto a = phase(0, p.above);
-  auto b = phase(1, p.cut);
-  auto c = phase(2, p.pull);
-  using S = control::PhaseSequence<N, decltype(a), decltype(b), decltype(c)>;
-  return Skill<S>{std::move(parameters), std::move(goals), S(std::move(a), std::move(b), std::move(c)), "table"};
+  return goal_skill<N>(chain, tool, tool.link_p(f.blade_point.value), std::move(goals), p.tolerances, "table", p.above, p.cut, p.pull);
 }
 
 }  // namespace tooluse::skills

@@ -39,6 +39,23 @@ struct EpisodeObject {
   std::optional<Points3> cloud;   ///< in the same frame; scanned from the mesh when absent
 };
 
+/// Joint positions over time (a recorded episode's trajectory, read back from its CSV).
+struct JointTrajectory {
+  std::vector<std::string> joint_names;
+  std::vector<double> times;
+  std::vector<Eigen::VectorXd> positions;
+
+  /// Linear interpolation, held at the ends.
+  Eigen::VectorXd at(double t) const {
+    if (times.empty()) throw Error("the trajectory is empty");
+    if (t <= times.front()) return positions.front();
+    if (t >= times.back()) return positions.back();
+    const auto k = static_cast<std::size_t>(std::upper_bound(times.begin(), times.end(), t) - times.begin());
+    const double w = (t - times[k - 1]) / (times[k] - times[k - 1]);
+    return (1 - w) * positions[k - 1] + w * positions[k];
+  }
+};
+
 struct EpisodeOptions {
   std::uint64_t seed = 0;
   double control_rate = 100.0;     ///< Hz
@@ -53,6 +70,10 @@ struct EpisodeOptions {
   sim::GrainsOptions grains{.count = 160, .radius = 0.008};
   int min_grains_held = 3;
   sim::BlockOptions block{.nx = 8, .ny = 6, .nz = 2, .radius = 0.008};
+  /// Replays these joint positions instead of running the skill (same scene, same seed): the arm
+  /// tracks them with velocity commands, feed-forward plus `replay_gain` times the position error.
+  std::optional<JointTrajectory> replay;
+  double replay_gain = 10.0;  ///< 1/s
 };
 
 struct PhaseReport {
@@ -62,6 +83,15 @@ struct PhaseReport {
   bool reached = false;
   double final_distance = 0;
   int ticks = 0;
+};
+
+/// The scene at the end of a phase, for pictures: where the tool, the arm and the material were.
+struct SceneSnapshot {
+  std::string phase;
+  double time = 0;
+  Eigen::Isometry3d world_T_tool = Eigen::Isometry3d::Identity();
+  std::vector<Vector3d> arm;       ///< link origins from the torso to the gripper, world frame
+  std::vector<Vector3d> material;  ///< butter, grains or block spheres
 };
 
 struct EpisodeResult {
@@ -77,6 +107,13 @@ struct EpisodeResult {
   std::vector<sim::Frame> trajectory;  ///< joints, tool pose, material
   std::vector<double> error_times;     ///< per control tick: time and the phase's goal distance
   std::vector<double> goal_distances;
+  std::vector<SceneSnapshot> snapshots;  ///< one at the end of every phase that ran, and one settled
+  Eigen::Isometry3d world_T_container = Eigen::Isometry3d::Identity();  ///< the container's mesh frame
+  double material_radius = 0;          ///< of the grains or block spheres (butter: its half size)
+  Vector3d table_top_centre = Vector3d::Zero();
+  Vector3d table_size = Vector3d::Zero();
+  double position_tolerance = 0;       ///< the goal dead band of the skill's phases
+  bool replayed = false;               ///< a recorded trajectory was played instead of the skill
   std::vector<std::string> warnings;
   perception::ToolFeatures tool_features;  ///< tool frame
   std::optional<perception::ContainerModel> container_model;  ///< world frame
@@ -171,7 +208,7 @@ struct DefaultScene {
 inline DefaultScene default_scene(Task task) {
   switch (task) {
     case Task::scrape: return {"spatula_flat", "bowl"};
-    case Task::scoop: return {"ladle", "bowl_large"};
+    case Task::scoop: return {"ladle", "bowl"};
     case Task::cut: return {"chef_knife", "block"};
   }
   return {};
@@ -185,6 +222,7 @@ inline EpisodeResult run_episode(Task task, const EpisodeObject& tool_object, co
   result.task = task;
   result.tool = tool_object.name;
   result.container = container_object ? container_object->name : "block";
+  result.replayed = options.replay.has_value();
   result.metric.name = task == Task::scrape ? "material inside the container" : task == Task::scoop ? "grains held after the lift" : "glue joints left across the cut";
   auto finish = [&](std::string reason) {
     result.reason = std::move(reason);
@@ -196,9 +234,21 @@ inline EpisodeResult run_episode(Task task, const EpisodeObject& tool_object, co
     static const kinematics::Chain chain = kinematics::Chain::build(robot_model, "base_link", "r_gripper_tool_frame");
     const std::string hand = "r_gripper_tool_frame";
     result.joint_names = pr2_right_arm_joints();
+    if (options.replay) {
+      const JointTrajectory& t = *options.replay;
+      if (t.joint_names != result.joint_names) return finish("the replayed trajectory's joints are not the right arm's " + std::to_string(kArmDof));
+      if (t.times.empty() || t.times.size() != t.positions.size()) return finish("the replayed trajectory is empty or ragged");
+      for (std::size_t k = 0; k < t.times.size(); ++k) {
+        if (!std::isfinite(t.times[k]) || t.positions[k].size() != kArmDof || !t.positions[k].allFinite())
+          return finish("the replayed trajectory has a bad row " + std::to_string(k + 1));
+        if (k > 0 && !(t.times[k] > t.times[k - 1])) return finish("the replayed trajectory's time does not increase at row " + std::to_string(k + 1));
+      }
+    }
 
     sim::World world;
     const Vector3d table_top = world.options().table_top_centre;
+    result.table_top_centre = table_top;
+    result.table_size = world.options().table_size;
     const Vector3d place = table_top + options.container_offset;
 
     // -- perception of the tool, seen on its own from around ------------------------------------
@@ -233,6 +283,7 @@ inline EpisodeResult run_episode(Task task, const EpisodeObject& tool_object, co
       // stands on the table with its footprint centre at `place`
       world_T_container = detail::translation(place - Vector3d(0.5 * (lo.x() + hi.x()), 0.5 * (lo.y() + hi.y()), lo.z()));
       container_body = world.add_static_mesh("container", cmesh, world_T_container, {0.5});
+      result.world_T_container = world_T_container;
       container_top = place.z() + (hi.z() - lo.z());
       container_bottom = place.z();
       container_radius = 0.5 * std::min(hi.x() - lo.x(), hi.y() - lo.y());
@@ -296,14 +347,17 @@ inline EpisodeResult run_episode(Task task, const EpisodeObject& tool_object, co
       Eigen::Isometry3d tool_T_butter = tool_T_task;
       tool_T_butter.translation() = f.action_centre.value - (half_thickness + 0.0055) * z;
       butter.emplace(world, tool_body, world_T_tool * tool_T_butter);
+      result.material_radius = 0.5 * sim::ButterOptions{}.size.maxCoeff();
     } else if (task == Task::scoop) {
       grains.emplace(world, place + Vector3d(0, 0, 0.01), 0.6 * container_radius, options.grains);
+      result.material_radius = options.grains.radius;
     } else {
       cut_centre = place;
       cut_direction = horizontal(place - Vector3d(0, -0.19, 0));
       sim::BlockOptions bo = options.block;
       // rows along the cut: the lattice's x follows the blade
       block.emplace(world, place, bo);
+      result.material_radius = bo.radius;
     }
     // robot still while the material settles
     for (int s = 0; s < static_cast<int>(1.0 / world.dt()); ++s) {
@@ -328,14 +382,37 @@ inline EpisodeResult run_episode(Task task, const EpisodeObject& tool_object, co
         std::vector<Vector3d> m;
         if (butter) m.push_back(butter->position());
         if (grains) m = grains->positions();
+        if (block) m = block->positions();
         return m;
       };
-      while (skill.sequence.status() == control::RunnerStatus::running && world.time() - start < options.max_sim_seconds) {
+      static const std::array<const char*, 7> arm_links{"torso_lift_link",  "r_shoulder_pan_link", "r_upper_arm_roll_link",
+                                                        "r_elbow_flex_link", "r_forearm_roll_link", "r_wrist_flex_link",
+                                                        "r_gripper_tool_frame"};
+      auto snapshot = [&](const std::string& phase, double time) {
+        SceneSnapshot shot{phase, time, robot.world_T_link(hand) * held.link_T_tool, {}, material()};
+        for (const char* link : arm_links) shot.arm.push_back(robot.world_T_link(link).translation());
+        result.snapshots.push_back(std::move(shot));
+      };
+      const double period = 1.0 / options.control_rate;
+      auto running = [&] {
+        if (options.replay) return world.time() - start <= options.replay->times.back() + 0.5 * period;
+        return skill.sequence.status() == control::RunnerStatus::running && world.time() - start < options.max_sim_seconds;
+      };
+      while (running()) {
         in.q = robot.positions();
         in.q_dot_measured = robot.velocities();
         in.time = world.time() - start;
         in.contact = world.touching(tool_colliders, target_colliders, 0.002);
-        skill.sequence.update(in, out);
+        if (options.replay) {
+          const Eigen::VectorXd q_ref = options.replay->at(in.time), q_next = options.replay->at(in.time + period);
+          out.command = (q_next - q_ref) / period + options.replay_gain * (q_ref - in.q);
+          out.goal_distance = (q_ref - in.q).norm();
+        } else {
+          const int phase_before = skill.sequence.current_phase();
+          skill.sequence.update(in, out);
+          if (skill.sequence.current_phase() != phase_before || skill.sequence.status() != control::RunnerStatus::running)
+            snapshot(skill.sequence.log()[static_cast<std::size_t>(phase_before)].name, in.time);
+        }
         if (!out.command.allFinite()) out.command.setZero(kArmDof);
         robot.command_velocities(out.command);
         result.error_times.push_back(in.time);
@@ -346,7 +423,7 @@ inline EpisodeResult run_episode(Task task, const EpisodeObject& tool_object, co
           world.step();
         }
       }
-      const auto status = skill.sequence.status();
+      const auto status = options.replay ? control::RunnerStatus::finished : skill.sequence.status();
       // hold still while the material comes to rest
       for (int s = 0; s < static_cast<int>(options.settle_seconds / world.dt()); ++s) {
         robot.command_velocities(Eigen::VectorXd::Zero(kArmDof));
@@ -356,6 +433,7 @@ inline EpisodeResult run_episode(Task task, const EpisodeObject& tool_object, co
       }
       result.trajectory = recorder.frames();
       result.sim_time_s = world.time() - start;
+      snapshot("settled", result.sim_time_s);
       for (const auto& e : skill.sequence.log()) {
         if (e.ticks == 0) continue;
         result.phases.push_back({e.name, e.start_time, e.end_time, e.end == control::PhaseEnd::running ? "not finished" : control::to_string(e.end),
@@ -365,6 +443,9 @@ inline EpisodeResult run_episode(Task task, const EpisodeObject& tool_object, co
     };
 
     control::RunnerStatus status = control::RunnerStatus::running;
+    result.position_tolerance = task == Task::scrape  ? options.scrape.tolerances.position
+                                : task == Task::scoop ? options.scoop.tolerances.position
+                                                      : options.cut.tolerances.position;
     if (task == Task::scrape) {
       ScrapeScene scene;
       scene.rim = seen_container->rim;

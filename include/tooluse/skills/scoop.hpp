@@ -21,6 +21,7 @@ struct ScoopParameters {
   Vector3d lift{0.04, 0.0, 0.20};  ///< from the rim centre: along the far direction, sideways, up
   double insert_pitch = 55.0 * std::numbers::pi / 180;  ///< tip below horizontal going in
   double scoop_pitch = -20.0 * std::numbers::pi / 180;  ///< tip below horizontal when turned: the handle clears the rim
+  double lift_pitch = -20.0 * std::numbers::pi / 180;   ///< tip below horizontal while lifting out
   double min_depth = 0.02;         ///< m of insertion below which scooping is refused
   GoalTolerances tolerances{.position = 0.005};
   control::StopConditions above{.twist_threshold = 0.02, .activation_distance = 0.15, .on_contact = true, .timeout_seconds = 30.0};
@@ -44,8 +45,9 @@ auto make_scoop(const kinematics::Chain& chain, const ToolInHand& tool, const Sc
   const auto& f = tool.features;
   const double depth = std::min(p.insert_depth, scene.depth - p.bottom_clearance - 0.5 * scene.head_depth);
   if (!(depth >= p.min_depth))
-    throw Error("scoop: the container is too shallow (" + std::to_string(scene.depth) + " m deep; the tip needs " +
-                std::to_string(p.min_depth + p.bottom_clearance) + " m)");
+    throw Error("scoop: the container is too shallow (" + std::to_string(scene.depth) + " m deep; the tool's head needs " +
+                std::to_string(p.min_depth + p.bottom_clearance + 0.5 * scene.head_depth) + " m: " + std::to_string(p.min_depth) +
+                " in the material, " + std::to_string(p.bottom_clearance) + " above the bottom, half its own depth)");
   const double head = std::abs((f.tip.value - f.heel.value).dot(f.major_axis.value));
   const double aperture = 2 * std::min(scene.rim.a, scene.rim.b);
   if (!(aperture > std::cos(p.insert_pitch) * head + p.sweep))
@@ -55,27 +57,15 @@ auto make_scoop(const kinematics::Chain& chain, const ToolInHand& tool, const Sc
   const Vector3d up = Vector3d::UnitZ();
   const Matrix3d insert_R = rotation_from_x_z(std::cos(p.insert_pitch) * u - std::sin(p.insert_pitch) * up, u);
   const Matrix3d scoop_R = rotation_from_x_z(std::cos(p.scoop_pitch) * u + std::sin(p.scoop_pitch) * up, up);
+  const Matrix3d lift_R = rotation_from_x_z(std::cos(p.lift_pitch) * u + std::sin(p.lift_pitch) * up, up);
   // the bowl starts on the near side so that the sweep ends short of the far wall
   const Vector3d in = scene.rim.centre - depth * up - 0.5 * p.sweep * u;
-  auto parameters = std::make_unique<expr::Parameters>();
   std::vector<Goal> goals{{"above", scene.rim.centre + p.above_height * up - 0.5 * p.sweep * u, insert_R},
                           {"insert", in, insert_R},
                           {"scoop", in + p.sweep * u + 0.5 * scene.head_depth * up, scoop_R},
-                          {"lift", scene.rim.centre + p.lift.x() * u + p.lift.y() * up.cross(u) + p.lift.z() * up, scoop_R}};
-  std::vector<PhaseGoals> slots;
-  for (const auto& g : goals)
-    slots.push_back({parameters->vector(g.phase + " target", g.target), parameters->rotation(g.phase + " rotation", g.goal_R)});
-  const Vector3d centre = tool.link_p(f.action_centre.value);
-  const Matrix3d link_R_task = tool.link_R_task();
-  auto phase = [&](int k, const control::StopConditions& stop) {
-    return goal_phase<N>(chain, *parameters, goals[k].phase, tool.link, centre, link_R_task, slots[k], p.tolerances, stop);
-  };
-  auto a = phase(0, p.above);
-  auto b = phase(1, p.insert);
-  auto c = phase(2, p.scoop);
-  auto d = phase(3, p.lift_stop);
-  using S = control::PhaseSequence<N, decltype(a), decltype(b), decltype(c), decltype(d)>;
-  return Skill<S>{std::move(parameters), std::move(goals), S(std::move(a), std::move(b), std::move(c), std::move(d)), "container"};
+                          {"lift", scene.rim.centre + p.lift.x() * u + p.lift.y() * up.cross(u) + p.lift.z() * up, lift_R}};
+  return goal_skill<N>(chain, tool, tool.link_p(f.action_centre.value), std::move(goals), p.tolerances, "container", p.above,
+                       p.insert, p.scoop, p.lift_stop);
 }
 
 }  // namespace tooluse::skills

@@ -42,26 +42,13 @@ auto make_scrape(const kinematics::Chain& chain, const ToolInHand& tool, const S
   const Vector3d x = std::cos(p.tilt) * inwards - std::sin(p.tilt) * Vector3d::UnitZ();
   const Matrix3d goal_R = rotation_from_x_z(x, Vector3d::UnitZ());
 
-  auto parameters = std::make_unique<expr::Parameters>();
   std::vector<Goal> goals{{"above", edge + p.above_height * Vector3d::UnitZ(), goal_R},
                           {"edge contact", edge, goal_R},
                           {"scrape off", edge - p.drag_length * x, goal_R}};
-  std::vector<PhaseGoals> slots;
-  for (const auto& g : goals)
-    slots.push_back({parameters->vector(g.phase + " target", g.target), parameters->rotation(g.phase + " rotation", g.goal_R)});
-
-  const Vector3d heel = tool.link_p(tool.features.heel.value);
-  const Matrix3d link_R_task = tool.link_R_task();
   control::StopConditions contact = p.stop;
   contact.on_contact = true;
-  auto phase = [&](int k, const control::StopConditions& stop) {
-    return goal_phase<N>(chain, *parameters, goals[k].phase, tool.link, heel, link_R_task, slots[k], p.tolerances, stop);
-  };
-  auto a = phase(0, p.stop);
-  auto b = phase(1, contact);
-  auto c = phase(2, p.stop);
-  using S = control::PhaseSequence<N, decltype(a), decltype(b), decltype(c)>;
-  return Skill<S>{std::move(parameters), std::move(goals), S(std::move(a), std::move(b), std::move(c)), "container"};
+  return goal_skill<N>(chain, tool, tool.link_p(tool.features.heel.value), std::move(goals), p.tolerances, "container", p.stop,
+                       contact, p.stop);
 }
 
 }  // namespace tooluse::skills

@@ -112,6 +112,34 @@ struct Skill {
   std::string contact_with;  ///< what "contact" means for the phases that stop on it
 };
 
+/// A skill whose phases each drive one tool point (`link_p_point`, in the held link) and the task
+/// frame to a goal: one phase per goal, stopped by the matching entry of `stops`. The goals
+/// become run-time parameters, so a caller can move them without rebuilding the skill.
+template <int N, class... Stops>
+auto goal_skill(const kinematics::Chain& chain, const ToolInHand& tool, const Vector3d& link_p_point, std::vector<Goal> goals,
+                const GoalTolerances& tolerances, std::string contact_with, const Stops&... stops) {
+  static_assert((std::is_same_v<Stops, control::StopConditions> && ...), "one StopConditions per phase");
+  if (goals.size() != sizeof...(Stops))
+    throw Error("a skill of " + std::to_string(sizeof...(Stops)) + " phases got " + std::to_string(goals.size()) + " goals");
+  for (const auto& g : goals)
+    if (!g.target.allFinite() || !g.goal_R.allFinite()) throw Error("the goal of phase '" + g.phase + "' is not finite");
+  auto parameters = std::make_unique<expr::Parameters>();
+  std::vector<PhaseGoals> slots;
+  for (const auto& g : goals)
+    slots.push_back({parameters->vector(g.phase + " target", g.target), parameters->rotation(g.phase + " rotation", g.goal_R)});
+  const Matrix3d link_R_task = tool.link_R_task();
+  std::size_t k = 0;
+  auto phase = [&](const control::StopConditions& stop) {
+    const std::size_t i = k++;
+    return goal_phase<N>(chain, *parameters, goals[i].phase, tool.link, link_p_point, link_R_task, slots[i], tolerances, stop);
+  };
+  // braced initialisation: the phases are built in order, so phase i reads goals[i]
+  using S = control::PhaseSequence<N, decltype(goal_phase<N>(chain, *parameters, "", tool.link, link_p_point, link_R_task, slots[0],
+                                                             tolerances, std::declval<const Stops&>()))...>;
+  S sequence{phase(stops)...};
+  return Skill<S>{std::move(parameters), std::move(goals), std::move(sequence), std::move(contact_with)};
+}
+
 namespace detail {
 inline void check_finite(const Vector3d& v, const std::string& what) {
   if (!v.allFinite()) throw Error(what + " is not finite");

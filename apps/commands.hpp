@@ -1,0 +1,23 @@
+#pragma once
+// The subcommands of the tooluse program that run episodes, kept in their own translation unit.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+struct RunArguments {
+  std::string task = "scrape", tool, container, tool_cloud, container_cloud, out_dir, replay;
+  std::uint64_t seed = 0;
+  bool json = false, pictures = true;
+};
+struct TrialsArguments {
+  std::string task = "scrape", tools, containers, shard, out;
+  int seeds = 1;
+};
+struct ReportArguments {
+  std::vector<std::string> inputs;
+  std::string picture;
+};
+
+int run_episode_command(const RunArguments& arguments);
+int run_trials_command(const TrialsArguments& arguments);
+int run_report_command(const ReportArguments& arguments);

@@ -1,0 +1,262 @@
+// tooluse run / trials / report: episodes on the simulated PR2, sweeps of them, and their tables.
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <optional>
+#include <set>
+
+#include "commands.hpp"
+#include "tooluse/geometry/kitchen.hpp"
+#include "tooluse/geometry/mesh_io.hpp"
+#include "tooluse/io/episode_json.hpp"
+#include "tooluse/io/episode_picture.hpp"
+#include "tooluse/io/plot.hpp"
+#include "tooluse/perception/cloud_io.hpp"
+
+namespace sk = tooluse::skills;
+namespace fs = std::filesystem;
+
+namespace {
+
+bool is_mesh_file(const fs::path& p) {
+  std::string ext = p.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext == ".stl" || ext == ".obj" || ext == ".ply" || ext == ".dae";
+}
+
+std::string bundled_names(bool tool) {
+  std::string s;
+  for (const auto& n : tool ? tooluse::kitchen_tool_names() : tooluse::kitchen_container_names()) s += (s.empty() ? "" : ", ") + n;
+  return s;
+}
+
+/// A bundled procedural object by name, or a mesh file (STL, OBJ, PLY, DAE; metres).
+sk::EpisodeObject episode_object(const std::string& source, bool tool, const std::string& cloud) {
+  sk::EpisodeObject o;
+  const std::vector<std::string> names = tool ? tooluse::kitchen_tool_names() : tooluse::kitchen_container_names();
+  if (std::find(names.begin(), names.end(), source) != names.end()) {
+    o = tool ? sk::kitchen_tool_object(source) : sk::kitchen_container_object(source);
+  } else {
+    if (!fs::exists(source))
+      throw tooluse::Error(std::string(tool ? "tool" : "container") + " '" + source + "' is neither a file nor a bundled " +
+                           (tool ? "tool" : "container") + " (" + bundled_names(tool) + ")");
+    o.name = fs::path(source).stem().string();
+    o.mesh = tooluse::load_mesh(source);
+  }
+  if (!cloud.empty()) o.cloud = tooluse::load_point_cloud(cloud);
+  return o;
+}
+
+/// "a,b,c": each item a mesh file, a folder of mesh files (sorted), a bundled name, or `kitchen`
+/// for every bundled object of the kind.
+std::vector<std::string> expand_sources(const std::string& list, bool tool) {
+  std::vector<std::string> out;
+  std::stringstream ss(list);
+  for (std::string item; std::getline(ss, item, ',');) {
+    if (item.empty()) continue;
+    if (item == "kitchen") {
+      const auto names = tool ? tooluse::kitchen_tool_names() : tooluse::kitchen_container_names();
+      out.insert(out.end(), names.begin(), names.end());
+    } else if (fs::is_directory(item)) {
+      std::vector<std::string> files;
+      for (const auto& e : fs::directory_iterator(item))
+        if (e.is_regular_file() && is_mesh_file(e.path())) files.push_back(e.path().string());
+      if (files.empty()) throw tooluse::Error("folder '" + item + "' holds no mesh files (STL, OBJ, PLY, DAE)");
+      std::sort(files.begin(), files.end());
+      out.insert(out.end(), files.begin(), files.end());
+    } else {
+      out.push_back(item);
+    }
+  }
+  if (out.empty()) throw tooluse::Error(std::string("no ") + (tool ? "tools" : "containers") + " given");
+  return out;
+}
+
+void progress(int done, int total, const std::string& last) {
+  if (!isatty(fileno(stderr))) return;
+  const int width = 30, filled = total > 0 ? width * done / total : width;
+  std::fprintf(stderr, "\r[%s%s] %d/%d %-40.40s", std::string(static_cast<std::size_t>(filled), '#').c_str(),
+               std::string(static_cast<std::size_t>(width - filled), '.').c_str(), done, total, last.c_str());
+  if (done == total) std::fprintf(stderr, "\n");
+  std::fflush(stderr);
+}
+
+}  // namespace
+
+int run_episode_command(const RunArguments& a) {
+  const tooluse::Task task = tooluse::parse_task(a.task);
+  const auto scene = sk::default_scene(task);
+  const std::string tool = a.tool.empty() ? scene.tool : a.tool;
+  const std::string container = a.container.empty() && task != tooluse::Task::cut ? scene.container : a.container;
+  sk::EpisodeOptions options;
+  options.seed = a.seed;
+  if (!a.replay.empty()) options.replay = tooluse::io::read_trajectory_csv(a.replay);
+  std::optional<sk::EpisodeObject> c;
+  if (task != tooluse::Task::cut) c = episode_object(container, false, a.container_cloud);
+  const sk::EpisodeObject t = episode_object(tool, true, a.tool_cloud);
+  const sk::EpisodeResult r = sk::run_episode(task, t, c, options);
+  const nlohmann::json j = tooluse::io::to_json(r);
+  std::vector<std::string> pictures;
+  if (!a.out_dir.empty()) {
+    fs::create_directories(a.out_dir);
+    std::ofstream(fs::path(a.out_dir) / "result.json") << j.dump(2) << '\n';
+    tooluse::io::write_trajectory_csv((fs::path(a.out_dir) / "trajectory.csv").string(), r);
+    if (a.pictures) {
+      pictures = tooluse::io::save_phase_pictures(a.out_dir, r, t.mesh, c ? &c->mesh : nullptr);
+      if (!r.error_times.empty()) {
+        pictures.push_back((fs::path(a.out_dir) / "goal_distance.png").string());
+        tooluse::io::save_error_plot(pictures.back(), r);
+      }
+    }
+  }
+  if (a.json) {
+    std::cout << j.dump(2) << '\n';
+  } else {
+    std::printf("%s with %s%s%s: %s%s\n  %s\n", a.task.c_str(), r.tool.c_str(), task == tooluse::Task::cut ? "" : " in ",
+                task == tooluse::Task::cut ? "" : r.container.c_str(), r.success ? "SUCCESS" : "FAILURE", r.replayed ? " (replayed)" : "",
+                r.reason.c_str());
+    for (const auto& p : r.phases)
+      std::printf("  phase %-13s %6.2f s to %6.2f s  %s (goal %.1f mm away)\n", p.name.c_str(), p.start_time, p.end_time, p.reason.c_str(),
+                  1e3 * p.final_distance);
+    std::printf("  %.1f s simulated in %.1f s (perception %.0f ms)\n", r.sim_time_s, r.wall_time_s, r.perception_ms);
+    if (!a.out_dir.empty()) std::printf("  wrote %s/result.json and %s/trajectory.csv\n", a.out_dir.c_str(), a.out_dir.c_str());
+    for (const auto& p : pictures) std::printf("  picture %s\n", p.c_str());
+  }
+  return r.success ? 0 : 3;
+}
+
+int run_trials_command(const TrialsArguments& a) {
+  const tooluse::Task task = tooluse::parse_task(a.task);
+  int shard = 0, shards = 1;
+  if (!a.shard.empty()) {
+    if (std::sscanf(a.shard.c_str(), "%d/%d", &shard, &shards) != 2 || shards < 1 || shard < 0 || shard >= shards)
+      throw tooluse::Error("--shard must be I/N with 0 <= I < N, got '" + a.shard + "'");
+  }
+  if (a.seeds < 1) throw tooluse::Error("--seeds must be at least 1");
+  const auto tools = expand_sources(a.tools, true);
+  const std::vector<std::string> containers =
+      task == tooluse::Task::cut ? std::vector<std::string>{""} : expand_sources(a.containers.empty() ? "kitchen" : a.containers, false);
+  struct Trial {
+    std::string tool, container;
+    int seed;
+  };
+  std::vector<Trial> trials;
+  int index = 0;
+  for (const auto& t : tools)
+    for (const auto& c : containers)
+      for (int s = 0; s < a.seeds; ++s, ++index)
+        if (index % shards == shard) trials.push_back({t, c, s});
+  if (!a.out.empty() && fs::path(a.out).has_parent_path()) fs::create_directories(fs::path(a.out).parent_path());
+  std::ofstream file;
+  if (!a.out.empty()) {
+    file.open(a.out);
+    if (!file) throw tooluse::Error("cannot write '" + a.out + "'");
+  }
+  std::ostream& out = a.out.empty() ? std::cout : file;
+  int done = 0, successes = 0;
+  progress(0, static_cast<int>(trials.size()), "");
+  for (const auto& trial : trials) {
+    nlohmann::json line;
+    try {
+      std::optional<sk::EpisodeObject> c;
+      if (task != tooluse::Task::cut) c = episode_object(trial.container, false, "");
+      sk::EpisodeOptions options;
+      options.seed = static_cast<std::uint64_t>(trial.seed);
+      line = tooluse::io::to_json(sk::run_episode(task, episode_object(trial.tool, true, ""), c, options));
+    } catch (const std::exception& e) {  // a file that does not load is a failed trial, not a failed sweep
+      line = {{"task", a.task}, {"tool", fs::path(trial.tool).stem().string()}, {"container", trial.container.empty() ? "block" : fs::path(trial.container).stem().string()},
+              {"success", false}, {"reason", e.what()}};
+    }
+    line["seed"] = trial.seed;
+    line["tool_source"] = trial.tool;
+    if (!trial.container.empty()) line["container_source"] = trial.container;
+    out << line.dump() << '\n' << std::flush;
+    successes += line["success"].get<bool>();
+    progress(++done, static_cast<int>(trials.size()),
+             line["tool"].get<std::string>() + " / " + line["container"].get<std::string>() + (line["success"].get<bool>() ? " ok" : " failed"));
+  }
+  std::fprintf(stderr, "%d of %d trials succeeded%s%s\n", successes, done, a.out.empty() ? "" : "; results in ", a.out.c_str());
+  return 0;
+}
+
+int run_report_command(const ReportArguments& a) {
+  // task → tool → container → (successes, trials)
+  std::map<std::string, std::map<std::string, std::map<std::string, std::pair<int, int>>>> table;
+  std::map<std::string, std::vector<std::string>> tool_order, container_order;
+  for (const auto& path : a.inputs) {
+    std::ifstream in(path);
+    if (!in) throw tooluse::Error("cannot read '" + path + "'");
+    std::string text;
+    for (int number = 1; std::getline(in, text); ++number) {
+      if (text.empty()) continue;
+      nlohmann::json j;
+      try {
+        j = nlohmann::json::parse(text);
+      } catch (const std::exception& e) {
+        throw tooluse::Error("'" + path + "' line " + std::to_string(number) + " is not JSON: " + e.what());
+      }
+      for (const char* key : {"task", "tool", "container", "success"})
+        if (!j.contains(key)) throw tooluse::Error("'" + path + "' line " + std::to_string(number) + " has no '" + key + "'");
+      const std::string task = j["task"], tool = j["tool"], container = j["container"];
+      auto remember = [](std::vector<std::string>& v, const std::string& s) {
+        if (std::find(v.begin(), v.end(), s) == v.end()) v.push_back(s);
+      };
+      remember(tool_order[task], tool);
+      remember(container_order[task], container);
+      auto& cell = table[task][tool][container];
+      cell.first += j["success"].get<bool>();
+      cell.second += 1;
+    }
+  }
+  if (table.empty()) throw tooluse::Error("no trials in the input");
+  std::string picture_base = a.picture;
+  if (picture_base.empty()) picture_base = (fs::path(a.inputs.front()).replace_extension("")).string();
+  else if (fs::path(picture_base).extension() == ".png") picture_base = fs::path(picture_base).replace_extension("").string();
+  for (const auto& [task, tools] : table) {
+    const auto& cols = container_order[task];
+    int all_s = 0, all_n = 0;
+    std::printf("### %s\n\n| tool |", task.c_str());
+    for (const auto& c : cols) std::printf(" %s |", c.c_str());
+    std::printf(" all |\n|---|");
+    for (std::size_t k = 0; k <= cols.size(); ++k) std::printf("---|");
+    std::printf("\n");
+    tooluse::io::HeatMap map;
+    map.title = task + ": success rate over " + std::to_string(a.inputs.size()) + " file(s)";
+    map.columns = cols;
+    for (const auto& tool : tool_order[task]) {
+      int row_s = 0, row_n = 0;
+      std::printf("| %s |", tool.c_str());
+      std::vector<double> values;
+      std::vector<std::string> text;
+      for (const auto& c : cols) {
+        const auto it = tools.at(tool).find(c);
+        if (it == tools.at(tool).end()) {
+          std::printf(" - |");
+          values.push_back(std::numeric_limits<double>::quiet_NaN());
+          text.emplace_back();
+          continue;
+        }
+        const auto [s, n] = it->second;
+        row_s += s, row_n += n;
+        std::printf(" %d/%d |", s, n);
+        values.push_back(static_cast<double>(s) / n);
+        text.push_back(std::to_string(s) + "/" + std::to_string(n));
+      }
+      all_s += row_s, all_n += row_n;
+      std::printf(" %d/%d |\n", row_s, row_n);
+      map.rows.push_back(tool);
+      map.values.push_back(values);
+      map.text.push_back(text);
+    }
+    std::printf("\n%s: %d of %d trials succeeded (%.0f %%)\n\n", task.c_str(), all_s, all_n, all_n ? 100.0 * all_s / all_n : 0.0);
+    const std::string png = table.size() == 1 ? picture_base + ".png" : picture_base + "_" + task + ".png";
+    tooluse::io::save_png(map, png);
+    std::printf("heat map: %s\n\n", png.c_str());
+  }
+  return 0;
+}
