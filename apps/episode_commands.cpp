@@ -29,6 +29,17 @@ bool is_mesh_file(const fs::path& p) {
   return ext == ".stl" || ext == ".obj" || ext == ".ply" || ext == ".dae";
 }
 
+/// A readable name for a mesh file: its stem, or for scans stored as .../033_spatula/google_16k/
+/// textured.obj (YCB's layout) the object's folder.
+std::string object_name(const fs::path& path) {
+  static const std::set<std::string> generic_stems{"textured", "nontextured", "model", "mesh", "textured_vhacd"};
+  static const std::set<std::string> generic_folders{"google_16k", "google_64k", "google_512k", "tsdf", "poisson", "meshes", "mesh"};
+  if (!generic_stems.count(path.stem().string())) return path.stem().string();
+  for (fs::path p = path.parent_path(); !p.empty() && p != p.root_path(); p = p.parent_path())
+    if (!generic_folders.count(p.filename().string())) return p.filename().string();
+  return path.stem().string();
+}
+
 std::string bundled_names(bool tool) {
   std::string s;
   for (const auto& n : tool ? tooluse::kitchen_tool_names() : tooluse::kitchen_container_names()) s += (s.empty() ? "" : ", ") + n;
@@ -45,7 +56,7 @@ sk::EpisodeObject episode_object(const std::string& source, bool tool, const std
     if (!fs::exists(source))
       throw tooluse::Error(std::string(tool ? "tool" : "container") + " '" + source + "' is neither a file nor a bundled " +
                            (tool ? "tool" : "container") + " (" + bundled_names(tool) + ")");
-    o.name = fs::path(source).stem().string();
+    o.name = object_name(source);
     o.mesh = tooluse::load_mesh(source);
   }
   if (!cloud.empty()) o.cloud = tooluse::load_point_cloud(cloud);
@@ -169,7 +180,7 @@ int run_trials_command(const TrialsArguments& a) {
       options.seed = static_cast<std::uint64_t>(trial.seed);
       line = tooluse::io::to_json(sk::run_episode(task, episode_object(trial.tool, true, ""), c, options));
     } catch (const std::exception& e) {  // a file that does not load is a failed trial, not a failed sweep
-      line = {{"task", a.task}, {"tool", fs::path(trial.tool).stem().string()}, {"container", trial.container.empty() ? "block" : fs::path(trial.container).stem().string()},
+      line = {{"task", a.task}, {"tool", object_name(trial.tool)}, {"container", trial.container.empty() ? "block" : object_name(trial.container)},
               {"success", false}, {"reason", e.what()}};
     }
     line["seed"] = trial.seed;

@@ -29,6 +29,9 @@ tooluse_add_test(NAME test_perception_tools SOURCES perception/tool_features.tes
 tooluse_add_test(NAME test_perception_containers SOURCES perception/container_features.test.cpp LINK tooluse::perception)
 tooluse_add_test(NAME test_perception_assets SOURCES perception/ycb.test.cpp LINK tooluse::perception tooluse::mesh ASSETS)
 tooluse_add_test(NAME test_skills SOURCES skills/episode.test.cpp skills/outputs.test.cpp LINK tooluse::skills tooluse::io)
+if(NOT TOOLUSE_SANITIZE)  # test_skills covers the same code under the sanitizers; these add heavier meshes
+  tooluse_add_test(NAME test_skills_assets SOURCES skills/ycb_episodes.test.cpp LINK tooluse::skills tooluse::mesh ASSETS)
+endif()
 
 # Kinematics against KDL (a test-only oracle) and the expression language against finite
 # differences and ceres::Jet.

@@ -8,6 +8,7 @@
 // reports it in the world frame (a calibrated camera), and sees the tool on its own from around.
 #include <chrono>
 #include <map>
+#include <set>
 #include <optional>
 
 #include "tooluse/geometry/kitchen.hpp"
@@ -69,6 +70,9 @@ struct EpisodeOptions {
   CutParameters cut{};
   sim::GrainsOptions grains{.count = 160, .radius = 0.008};
   int min_grains_held = 3;
+  /// Triangles of the container's collision mesh at most (within 2 cm clustering): Bullet's cost
+  /// grows with the triangles near a body, and scans come with tens of thousands.
+  int container_triangle_budget = 2000;
   sim::BlockOptions block{.nx = 8, .ny = 6, .nz = 2, .radius = 0.008};
   /// Replays these joint positions instead of running the skill (same scene, same seed): the arm
   /// tracks them with velocity commands, feed-forward plus `replay_gain` times the position error.
@@ -142,11 +146,59 @@ inline std::vector<Points3> convex_cells(const TriangleMesh& mesh, double cell) 
     Vector3 lo = v.front(), hi = v.front();
     for (const auto& p : v) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
     if (v.size() < 4 || (hi - lo).maxCoeff() < 1e-4) continue;  // a sliver: its neighbours' pieces cover it
-    Points3 p(3, static_cast<Eigen::Index>(v.size()));
-    for (std::size_t i = 0; i < v.size(); ++i) p.col(static_cast<Eigen::Index>(i)) = v[i];
+    // the extreme points along 26 directions: a hull of at most 26 vertices, within a small
+    // fraction of the cell of the full one, keeps Bullet's support mapping cheap for dense scans
+    std::vector<Vector3> kept;
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          if (dx == 0 && dy == 0 && dz == 0) continue;
+          const Vector3 d(dx, dy, dz);
+          const Vector3* best = &v.front();
+          for (const auto& p : v)
+            if (p.dot(d) > best->dot(d)) best = &p;
+          if (std::find(kept.begin(), kept.end(), *best) == kept.end()) kept.push_back(*best);
+        }
+    if (kept.size() < 4) continue;
+    Points3 p(3, static_cast<Eigen::Index>(kept.size()));
+    for (std::size_t i = 0; i < kept.size(); ++i) p.col(static_cast<Eigen::Index>(i)) = kept[i];
     pieces.push_back(std::move(p));
   }
   return pieces;
+}
+
+/// A lighter collision mesh for a dense scan: vertices merged cell by cell (each cell's mean),
+/// triangles that collapse dropped. Bullet tests every triangle near a body; a 16k-triangle scan
+/// of a bowl made each step tens of times slower than the bundled bowl.
+inline TriangleMesh clustered(const TriangleMesh& mesh, double cell) {
+  std::map<std::array<long, 3>, int> index;
+  std::vector<Vector3> sums;
+  std::vector<int> counts, remap(static_cast<std::size_t>(mesh.vertices.cols()));
+  for (Eigen::Index i = 0; i < mesh.vertices.cols(); ++i) {
+    const Vector3 p = mesh.vertices.col(i);
+    const std::array<long, 3> key{std::lround(std::floor(p.x() / cell)), std::lround(std::floor(p.y() / cell)), std::lround(std::floor(p.z() / cell))};
+    const auto [it, fresh] = index.try_emplace(key, static_cast<int>(sums.size()));
+    if (fresh) sums.push_back(Vector3::Zero()), counts.push_back(0);
+    sums[static_cast<std::size_t>(it->second)] += p;
+    ++counts[static_cast<std::size_t>(it->second)];
+    remap[static_cast<std::size_t>(i)] = it->second;
+  }
+  TriangleMesh out;
+  out.vertices.resize(3, static_cast<Eigen::Index>(sums.size()));
+  for (std::size_t k = 0; k < sums.size(); ++k) out.vertices.col(static_cast<Eigen::Index>(k)) = sums[k] / counts[k];
+  std::vector<Eigen::Vector3i> faces;
+  std::set<std::array<int, 3>> seen;
+  for (Eigen::Index f = 0; f < mesh.faces.cols(); ++f) {
+    const Eigen::Vector3i t(remap[static_cast<std::size_t>(mesh.faces(0, f))], remap[static_cast<std::size_t>(mesh.faces(1, f))],
+                            remap[static_cast<std::size_t>(mesh.faces(2, f))]);
+    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) continue;
+    std::array<int, 3> key{t[0], t[1], t[2]};
+    std::sort(key.begin(), key.end());
+    if (seen.insert(key).second) faces.push_back(t);
+  }
+  out.faces.resize(3, static_cast<Eigen::Index>(faces.size()));
+  for (std::size_t k = 0; k < faces.size(); ++k) out.faces.col(static_cast<Eigen::Index>(k)) = faces[k];
+  return out;
 }
 
 inline Eigen::Isometry3d translation(const Vector3d& p) {
@@ -282,7 +334,11 @@ inline EpisodeResult run_episode(Task task, const EpisodeObject& tool_object, co
       if ((hi - lo).maxCoeff() > 2.0) return finish("the container is " + detail::metres((hi - lo).maxCoeff()) + " across: are its units metres?");
       // stands on the table with its footprint centre at `place`
       world_T_container = detail::translation(place - Vector3d(0.5 * (lo.x() + hi.x()), 0.5 * (lo.y() + hi.y()), lo.z()));
-      container_body = world.add_static_mesh("container", cmesh, world_T_container, {0.5});
+      // a dense scan gets the finest clustering (from 4 mm, growing by a quarter) within the budget
+      TriangleMesh collision = cmesh;
+      for (double cell = 0.004; collision.faces.cols() > options.container_triangle_budget && cell < 0.02; cell *= 1.25)
+        collision = detail::clustered(cmesh, cell);
+      container_body = world.add_static_mesh("container", collision, world_T_container, {0.5});
       result.world_T_container = world_T_container;
       container_top = place.z() + (hi.z() - lo.z());
       container_bottom = place.z();
