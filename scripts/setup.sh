@@ -82,7 +82,9 @@ case "$cmd" in
     for a in "$@"; do [ "$a" = "--no-sanitize" ] && sanitize=0; done
     install_deps
     start=$(date +%s)
-    configure "$build" Release -DTOOLUSE_BUILD_TESTS=ON
+    # The test build leaves out the benchmark binaries (they time, they do not test): build them
+    # with `cmake --build build --target bench_control ...` or configure with benchmarks on.
+    configure "$build" Release -DTOOLUSE_BUILD_TESTS=ON -DTOOLUSE_BUILD_BENCHMARKS=OFF
     cmake --build "$build" -j"$jobs"
     run_tests "$build" "release"
     if [ "$sanitize" -eq 1 ]; then
@@ -90,7 +92,7 @@ case "$cmd" in
       # needs, and full debug info doubles the compile and link time of these translation units.
       configure "$build-asan" RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG" \
         -DTOOLUSE_BUILD_TESTS=ON -DTOOLUSE_SANITIZE=ON \
-        -DTOOLUSE_BUILD_BENCHMARKS=OFF -DTOOLUSE_BUILD_EXAMPLES=OFF
+        -DTOOLUSE_BUILD_BENCHMARKS=OFF -DTOOLUSE_BUILD_EXAMPLES=OFF -DTOOLUSE_BUILD_APPS=OFF  # no program: CI's time is bounded
       cmake --build "$build-asan" -j"$jobs"
       ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
         LSAN_OPTIONS="suppressions=$root/tests/lsan.supp" run_tests "$build-asan" "asan+ubsan"
