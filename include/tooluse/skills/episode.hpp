@@ -124,13 +124,18 @@ struct EpisodeResult {
 };
 
 namespace detail {
+/// The cell of a regular grid of spacing `cell` that holds p.
+inline std::array<long, 3> grid_cell(const Vector3& p, double cell) {
+  return {std::lround(std::floor(p.x() / cell)), std::lround(std::floor(p.y() / cell)), std::lround(std::floor(p.z() / cell))};
+}
+
 /// Convex pieces for a concave tool: the surface, sampled finely, grouped by the cell of a grid
 /// its points fall in, each group a convex piece (thin walls, like a ladle's bowl, stay thin and
 /// open; a blade's two faces share cells and make thin slabs).
 inline std::vector<Points3> convex_cells(const TriangleMesh& mesh, double cell) {
   std::map<std::array<long, 3>, std::vector<Vector3>> groups;
   auto add = [&](const Vector3& p) {
-    groups[{std::lround(std::floor(p.x() / cell)), std::lround(std::floor(p.y() / cell)), std::lround(std::floor(p.z() / cell))}].push_back(p);
+    groups[grid_cell(p, cell)].push_back(p);
   };
   for (Eigen::Index f = 0; f < mesh.faces.cols(); ++f) {
     const Vector3 a = mesh.vertices.col(mesh.faces(0, f)), b = mesh.vertices.col(mesh.faces(1, f)), c = mesh.vertices.col(mesh.faces(2, f));
@@ -176,8 +181,7 @@ inline TriangleMesh clustered(const TriangleMesh& mesh, double cell) {
   std::vector<int> counts, remap(static_cast<std::size_t>(mesh.vertices.cols()));
   for (Eigen::Index i = 0; i < mesh.vertices.cols(); ++i) {
     const Vector3 p = mesh.vertices.col(i);
-    const std::array<long, 3> key{std::lround(std::floor(p.x() / cell)), std::lround(std::floor(p.y() / cell)), std::lround(std::floor(p.z() / cell))};
-    const auto [it, fresh] = index.try_emplace(key, static_cast<int>(sums.size()));
+    const auto [it, fresh] = index.try_emplace(grid_cell(p, cell), static_cast<int>(sums.size()));
     if (fresh) sums.push_back(Vector3::Zero()), counts.push_back(0);
     sums[static_cast<std::size_t>(it->second)] += p;
     ++counts[static_cast<std::size_t>(it->second)];
