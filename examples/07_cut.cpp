@@ -1,8 +1,9 @@
-// 07: cut a block with a chef's knife, and see a knife too short for it fail.
+// 07: cut a block with a chef's knife and with a table knife, and see a spatula refused.
 // The blade comes down where its full-depth edge clears the far end of the material, presses to
-// the table and pulls back; success is the block's own measure: no glue left across the blade's
-// plane. A table knife's blade is 18 mm deep and the block 32 mm high: its handle meets the block
-// before the edge is through, and the result counts the glue joints left across the cut.
+// the table and pulls back; success is the block's own measure: every glue joint that lay across
+// the blade's plane before the cut is broken. A table knife's blade is 18 mm deep and the block
+// 32 mm high: held flat its handle would rest on the block, so it cuts tip-down, pitched until the
+// blade's back end clears the block. A spatula has no blade, and the result says so.
 #include <cstdio>
 
 #include "tooluse/io/episode_json.hpp"
@@ -11,7 +12,7 @@
 namespace sk = tooluse::skills;
 
 int main() {
-  int failures = 0;
+  int successes = 0;
   for (const char* name : {"chef_knife", "table_knife"}) {
     const sk::EpisodeObject knife = sk::kitchen_tool_object(name);
     const sk::EpisodeResult r = sk::run_episode(tooluse::Task::cut, knife, std::nullopt);
@@ -22,7 +23,10 @@ int main() {
     tooluse::io::save_phase_pictures(dir, r, knife.mesh);
     tooluse::io::save_error_plot(dir + "/goal_distance.png", r);
     std::printf("  pictures: %s/\n", dir.c_str());
-    failures += !r.success;
+    successes += r.success;
   }
-  return failures == 1 ? 0 : 3;  // the chef's knife cuts, the table knife does not
+  const sk::EpisodeResult refused = sk::run_episode(tooluse::Task::cut, sk::kitchen_tool_object("spatula_flat"), std::nullopt);
+  std::printf("spatula_flat: %s (%s)\n", refused.success ? "SUCCESS" : "FAILURE", refused.reason.c_str());
+  const bool explained = !refused.success && refused.reason.find("no part usable to cut") != std::string::npos;
+  return successes == 2 && explained ? 0 : 3;
 }

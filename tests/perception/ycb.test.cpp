@@ -65,7 +65,7 @@ TEST_CASE("YCB tools: the head, tip and grasp fall where the mesh has them", "[p
   for (const Tool& t : {Tool{"033_spatula", Task::scrape, {0.1196, -0.1282, 0.0012}, {-0.1797, -0.0428, 0.0175}, true},
                         Tool{"032_knife", Task::cut, {-0.1268, -0.0303, 0.0011}, {0.088, -0.0278, 0.0082}, true},
                         Tool{"031_spoon", Task::scoop, {-0.119, 0.0257, 0.0005}, {0.0651, -0.0409, 0.0058}, true},
-                        Tool{"030_fork", Task::scrape, {-0.1242, -0.0324, 0.0016}, {0.0734, -0.021, 0.0084}, false}}) {
+                        Tool{"030_fork", Task::scrape, {-0.1242, -0.0324, 0.0016}, {0.0734, -0.021, 0.0084}, true}}) {
     const auto mesh = ycb(t.name);
     INFO(t.name);
     const auto r = p::perceive_tool(tooluse::sample_surface(mesh, 8000, 1), t.task);

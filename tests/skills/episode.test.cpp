@@ -83,6 +83,49 @@ TEST_CASE("cutting with the bundled chef's knife separates the block along the b
   CHECK(r.success);
 }
 
+TEST_CASE("a table knife shallower than the block cuts it tip-down", "[skills][sim]") {
+  // 18 mm of blade for a 32 mm block: flat, its handle would rest on the block
+  skills::CutScene scene;
+  scene.height = 0.032;
+  scene.blade_depth = 0.018;
+  const skills::CutParameters p;
+  const double pitch = skills::cut_pitch(scene, 0.12, p);
+  CHECK(0.12 * std::sin(pitch) == Approx(scene.height + p.handle_clearance));  // the blade's back end clears the top
+  scene.blade_depth = 0.05;
+  CHECK(skills::cut_pitch(scene, 0.12, p) == 0.0);  // a chef's knife goes down flat
+  scene.blade_depth = 0.018;
+  CHECK_THROWS_WITH(skills::cut_pitch(scene, 0.04, p), Catch::Contains("cannot reach through"));
+
+  const auto r = skills::run_episode(Task::cut, skills::kitchen_tool_object("table_knife"), std::nullopt);
+  INFO(r.reason);
+  REQUIRE(r.phases.size() == 3);
+  CHECK(r.phases[1].reason == "contact");  // the table stopped the tip
+  // the blade pointed down along the cut while it went through
+  const Eigen::Vector3d blade_world = r.snapshots[1].world_T_tool.linear() * r.tool_features.blade_direction.value;
+  CHECK(blade_world.z() < -std::sin(10.0 * std::numbers::pi / 180));
+  CHECK(r.metric.value == 0.0);  // every joint across the blade's plane at rest is broken
+  CHECK(r.success);
+}
+
+TEST_CASE("a spatula wider than a mug's opening scrapes over it flat", "[skills][sim]") {
+  perception::Rim rim;
+  rim.a = rim.b = 0.04;  // the mug's
+  const skills::ScrapeParameters p;
+  CHECK(skills::scrape_tilt(rim, 0.10, 0.08, p) == p.flat_tilt);
+  rim.a = rim.b = 0.08;  // the bowl's: the tilted head fits
+  CHECK(skills::scrape_tilt(rim, 0.10, 0.08, p) == p.tilt);
+  CHECK(skills::scrape_tilt(rim, 0.10, 0.0, p) == p.tilt);  // the head's width unknown
+
+  const auto r = skills::run_episode(Task::scrape, skills::kitchen_tool_object("spatula_flat"), skills::kitchen_container_object("mug"));
+  INFO(r.reason);
+  REQUIRE(r.phases.size() == 3);
+  // the face lay level on the rim
+  const Eigen::Vector3d face_world = r.snapshots[1].world_T_tool.linear() * r.tool_features.face_normal.value;
+  CHECK(std::abs(face_world.z()) > std::cos(8.0 * std::numbers::pi / 180));
+  CHECK(r.metric.value == 1.0);
+  CHECK(r.success);
+}
+
 TEST_CASE("scooping with the bundled ladle lifts grains out of the bowl", "[skills][sim]") {
   const auto scene = skills::default_scene(Task::scoop);
   const auto r = skills::run_episode(Task::scoop, skills::kitchen_tool_object(scene.tool), skills::kitchen_container_object(scene.container));

@@ -14,11 +14,13 @@ skills::EpisodeObject ycb(const std::string& folder) {
 }
 }  // namespace
 
-TEST_CASE("YCB: the spatula scrapes butter into the YCB bowl", "[skills][sim][assets]") {
-  const auto r = skills::run_episode(Task::scrape, ycb("033_spatula"), ycb("024_bowl"));
-  INFO(r.reason);
-  for (const auto& p : r.phases) INFO(p.name << ": " << p.reason);
-  REQUIRE(r.phases.size() == 3);
-  CHECK(r.metric.value == 1.0);  // the butter is inside the bowl's footprint and height
-  CHECK(r.success);
+TEST_CASE("YCB: the spatula and the knife scrape butter into the YCB bowl and mug", "[skills][sim][assets]") {
+  for (const char* tool : {"033_spatula", "032_knife"})
+    for (const char* container : {"024_bowl", "025_mug"}) {
+      const auto r = skills::run_episode(Task::scrape, ycb(tool), ycb(container));
+      INFO(tool << " into " << container << ": " << r.reason);
+      REQUIRE(r.phases.size() == 3);
+      CHECK(r.metric.value == 1.0);  // the butter is inside the container's footprint and height
+      CHECK(r.success);
+    }
 }

@@ -122,7 +122,7 @@ inline ProceduralTool knife(std::string name, double handle_length, Vector3 hand
   t.truth.scrape = true;
   return t;
 }
-inline ProceduralTool spoon_like(std::string name, Vector3 handle, Vector3 bowl_axes, double shell, bool scrape) {
+inline ProceduralTool spoon_like(std::string name, Vector3 handle, Vector3 bowl_axes, double shell) {
   ProceduralTool t;
   t.object.name = std::move(name);
   const double overlap = std::min(0.5 * bowl_axes.x(), 0.003);  // the bowl meets the handle's end
@@ -136,7 +136,7 @@ inline ProceduralTool spoon_like(std::string name, Vector3 handle, Vector3 bowl_
   t.truth.action_centre = {centre_x, 0, -bowl_axes.z() / 2};
   t.truth.scoop_up = Vector3::UnitZ();
   t.truth.scoop = true;
-  t.truth.scrape = scrape;
+  t.truth.scrape = true;  // a rim wipes the underside of a bowl as it wipes a face
   return t;
 }
 }  // namespace detail
@@ -158,9 +158,9 @@ inline ProceduralTool kitchen_tool(const std::string& name) {
   if (name == "chef_knife")
     return detail::knife(name, 0.12, {0.12, 0.025, 0.02}, {{0.12, -0.045}, {0.25, -0.045}, {0.32, 0.0}, {0.12, 0.008}}, 0.0025,
                          {0.32, 0, 0}, {0.22, -0.045, 0});
-  if (name == "spoon") return detail::spoon_like(name, {0.14, 0.012, 0.004}, {0.032, 0.021, 0.012}, 0.0015, false);
-  if (name == "ladle") return detail::spoon_like(name, {0.24, 0.016, 0.005}, {0.045, 0.045, 0.04}, 0.002, false);
-  if (name == "wooden_spoon") return detail::spoon_like(name, {0.22, 0.016, 0.01}, {0.035, 0.025, 0.014}, 0.004, true);
+  if (name == "spoon") return detail::spoon_like(name, {0.14, 0.012, 0.004}, {0.032, 0.021, 0.012}, 0.0015);
+  if (name == "ladle") return detail::spoon_like(name, {0.24, 0.016, 0.005}, {0.045, 0.045, 0.04}, 0.002);
+  if (name == "wooden_spoon") return detail::spoon_like(name, {0.22, 0.016, 0.01}, {0.035, 0.025, 0.014}, 0.004);
   if (name == "mug_scoop") {
     // A mug held by its handle: the body is the head, its opening the scoop's.
     ProceduralTool t;

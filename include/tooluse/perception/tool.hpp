@@ -109,8 +109,11 @@ inline void describe_part(ToolPart& part, const Points3& points, double voxel, c
   // a fourteenth of the part's outline (a shallow spoon's bowl covers a tenth, a well a twentieth).
   const bool bowl = part.cavity.max_depth > voxel && part.cavity.wet_area > 0.07 * part.cavity.footprint;
   part.scoop_score = bowl ? clamp01(part.cavity.max_depth / (0.1 * width)) : 0.0;
-  part.scrape_score = (1.0 - clamp01(roundness / 0.25)) * clamp01(width / 0.03);
-  part.cut_score = (1.0 - clamp01((roundness - 0.1) / 0.4)) * clamp01((elongation - 1.5) / 1.5);
+  // A scraping face: flatter across than a handle (0.7 to 0.8 as thick as wide, where a scanned
+  // steel blade reaches 0.57 and a fork's tines 0.27) and wide enough to carry the material.
+  part.scrape_score = (1.0 - clamp01((roundness - 0.35) / 0.4)) * clamp01(width / 0.02);
+  // A blade: flat as above and long for its width (a fork's head is 2.3 times, a knife's 4 to 6).
+  part.cut_score = (1.0 - clamp01((roundness - 0.2) / 0.6)) * clamp01((elongation - 2.0) / 2.0);
 }
 }  // namespace detail
 
@@ -229,11 +232,12 @@ inline ToolFeatures tool_features(const ToolModel& model, Task task, const ToolF
   ToolFeatures f;
   f.task = task;
   const int parts = static_cast<int>(model.parts.size());
-  // A blade is about as wide as its handle or wider (a spoon's handle is no blade for its bowl).
+  // A blade or a scraping face is about as wide as its handle or wider (a spoon's or a ladle's
+  // flat handle is neither for its bowl).
   auto pair_task_score = [&](int h, int a) {
     const ToolPart& head = model.parts[static_cast<std::size_t>(a)];
     double s = head.task_score(task);
-    if (task == Task::cut && h != a)
+    if (task != Task::scoop && h != a)
       s *= detail::clamp01((head.extent(1) / std::max(model.parts[static_cast<std::size_t>(h)].extent(1), 1e-9) - 0.5) / 0.3);
     return s;
   };

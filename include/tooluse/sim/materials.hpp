@@ -183,21 +183,38 @@ class CuttableBlock {
   /// The sphere pairs of unbroken glue joints that lie on both sides of a plane (the blade's path).
   std::vector<std::pair<int, int>> glue_pairs_across(const Eigen::Vector3d& plane_point, const Eigen::Vector3d& plane_normal) const {
     std::vector<std::pair<int, int>> pairs;
-    for (const Glue& g : glue_) {
-      if (!g.constraint->isEnabled()) continue;
-      const double sa = (position(g.a) - plane_point).dot(plane_normal), sb = (position(g.b) - plane_point).dot(plane_normal);
-      if ((sa > 0) != (sb > 0)) pairs.emplace_back(g.a, g.b);
-    }
+    for (int k : joints_across(plane_point, plane_normal)) pairs.emplace_back(glue_[static_cast<std::size_t>(k)].a, glue_[static_cast<std::size_t>(k)].b);
     return pairs;
   }
   int glue_across(const Eigen::Vector3d& plane_point, const Eigen::Vector3d& plane_normal) const {
-    return static_cast<int>(glue_pairs_across(plane_point, plane_normal).size());
+    return static_cast<int>(joints_across(plane_point, plane_normal).size());
   }
-  /// Success: no glue left across the blade's plane and the block in at least two groups.
+  /// The intact joints whose spheres lie on either side of the plane now (glue indices).
+  std::vector<int> joints_across(const Eigen::Vector3d& plane_point, const Eigen::Vector3d& plane_normal) const {
+    std::vector<int> out;
+    for (std::size_t k = 0; k < glue_.size(); ++k) {
+      const Glue& g = glue_[k];
+      if (!g.constraint->isEnabled()) continue;
+      const double sa = (position(g.a) - plane_point).dot(plane_normal), sb = (position(g.b) - plane_point).dot(plane_normal);
+      if ((sa > 0) != (sb > 0)) out.push_back(static_cast<int>(k));
+    }
+    return out;
+  }
+  /// Success: none of `joints` (taken with joints_across while the block lay still, so that a
+  /// block pushed or turned by the blade is judged where it was cut) is intact, and the block is
+  /// in at least two groups.
+  Metric cut(const std::vector<int>& joints) const {
+    int left = 0;
+    for (int k : joints) {
+      if (k < 0 || k >= static_cast<int>(glue_.size())) throw Error("cut: no glue joint " + std::to_string(k));
+      left += glue_[static_cast<std::size_t>(k)].constraint->isEnabled() ? 1 : 0;
+    }
+    const bool ok = left == 0 && groups() >= 2;
+    return {"glue joints left across the cut", static_cast<double>(left), 0.0, ok};
+  }
+  /// The same, for the joints across the plane where the spheres are now.
   Metric cut(const Eigen::Vector3d& plane_point, const Eigen::Vector3d& plane_normal) const {
-    const int across = glue_across(plane_point, plane_normal);
-    const bool ok = across == 0 && groups() >= 2;
-    return {"glue joints left across the cut", static_cast<double>(across), 0.0, ok};
+    return cut(joints_across(plane_point, plane_normal));
   }
   const std::vector<btRigidBody*>& spheres() const { return spheres_; }
   std::vector<Eigen::Vector3d> positions() const {

@@ -4,7 +4,10 @@
 //
 // Beyond the published skill: the blade comes down where its edge, at full depth, reaches beyond
 // the far end of the material (read from the perceived blade point and tip), so that the pull
-// cuts the whole length, not only what lies behind the blade's middle.
+// cuts the whole length, not only what lies behind the blade's middle. A blade shallower than
+// the material is tall (a table knife through a block) would rest its handle on the material:
+// it cuts tip-down instead, pitched so that the blade's back end clears the material's top, and
+// the pull drags the tip along the table through the whole length.
 #include "tooluse/skills/skill.hpp"
 
 namespace tooluse::skills {
@@ -17,6 +20,8 @@ struct CutParameters {
   /// How far towards the tip, as a fraction of the blade point's distance to it, the edge keeps
   /// its full depth (a chef's knife's edge curves up over its last half).
   double full_edge_fraction = 0.5;
+  /// m kept between the material's top and the blade's back end when a shallow blade is pitched
+  double handle_clearance = 0.015;
   GoalTolerances tolerances{.position = 0.005};
   control::StopConditions above{.twist_threshold = 0.02, .activation_distance = 0.15, .timeout_seconds = 30.0};
   control::StopConditions cut{.twist_threshold = 0.002, .activation_distance = 0.15, .on_contact = true, .timeout_seconds = 20.0};
@@ -27,7 +32,20 @@ struct CutScene {
   Vector3d target = Vector3d::Zero();  ///< the material's centre on the table top, chain root frame
   double length = 0;                   ///< the material's extent along the cut
   Vector3d direction = Vector3d::UnitX();  ///< horizontal: the blade points this way while cutting
+  double height = 0;                   ///< the material's height above the table (0: unknown)
+  double blade_depth = 0;              ///< the blade's extent from spine to edge (0: unknown)
 };
+
+/// The tip-down pitch a cut uses: 0 when the blade is deeper than the material is tall (or
+/// either is unknown); otherwise the angle that lifts the blade's back end, `blade_length` behind
+/// the tip, over the material with `p.handle_clearance` to spare.
+inline double cut_pitch(const CutScene& scene, double blade_length, const CutParameters& p) {
+  if (!(scene.height > 0) || !(scene.blade_depth > 0) || scene.blade_depth > scene.height + p.handle_clearance) return 0.0;
+  if (!(blade_length > scene.height + p.handle_clearance))
+    throw Error("cut: a blade " + std::to_string(blade_length) + " m long cannot reach through material " + std::to_string(scene.height) +
+                " m tall");
+  return std::asin((scene.height + p.handle_clearance) / blade_length);
+}
 
 template <int N>
 auto make_cut(const kinematics::Chain& chain, const ToolInHand& tool, const CutScene& scene, const CutParameters& p = {}) {
@@ -36,16 +54,21 @@ auto make_cut(const kinematics::Chain& chain, const ToolInHand& tool, const CutS
   const auto& f = tool.features;
   const Vector3d u = horizontal(scene.direction);
   const Vector3d up = Vector3d::UnitZ();
-  const Matrix3d goal_R = rotation_from_x_z(u, up);  // blade along u, spine up, edge down
   if (!(p.pull_length > scene.length + p.overhang))
     throw Error("cut: a pull of " + std::to_string(p.pull_length) + " m cannot cross material " + std::to_string(scene.length) + " m long");
   const double tip_ahead = (f.tip.value - f.blade_point.value).dot(f.blade_direction.value);
-  const double reach = p.full_edge_fraction * std::max(0.0, tip_ahead);
+  const double pitch = cut_pitch(scene, std::abs((f.tip.value - f.heel.value).dot(f.blade_direction.value)), p);
+  // blade along u (tip-down by the pitch), spine up, edge down
+  const Matrix3d goal_R = rotation_from_x_z(std::cos(pitch) * u - std::sin(pitch) * up, up);
+  // Flat, the edge's middle is driven and comes down where the full-depth edge reaches past the
+  // far end; pitched, the tip is driven and comes down past the far end.
+  const double reach = pitch > 0 ? 0.0 : p.full_edge_fraction * std::max(0.0, tip_ahead);
   const Vector3d down_at = scene.target + std::max(0.0, 0.5 * scene.length + p.overhang - reach) * u;
+  const Vector3d driven = pitch > 0 ? f.tip.value : f.blade_point.value;
   std::vector<Goal> goals{{"above", down_at + p.above_height * up, goal_R},
                           {"cut", down_at - p.press * up, goal_R},
                           {"pull", down_at - p.press * up - p.pull_length * u, goal_R}};
-  return goal_skill<N>(chain, tool, tool.link_p(f.blade_point.value), std::move(goals), p.tolerances, "table", p.above, p.cut, p.pull);
+  return goal_skill<N>(chain, tool, tool.link_p(driven), std::move(goals), p.tolerances, "table", p.above, p.cut, p.pull);
 }
 
 }  // namespace tooluse::skills

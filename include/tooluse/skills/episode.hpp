@@ -424,6 +424,8 @@ inline EpisodeResult run_episode(Task task, const EpisodeObject& tool_object, co
       robot.command_velocities(Eigen::VectorXd::Zero(kArmDof));
       world.step();
     }
+    const Vector3d cut_normal = Vector3d::UnitZ().cross(cut_direction).normalized();
+    const std::vector<int> joints_to_cut = block ? block->joints_across(cut_centre, cut_normal) : std::vector<int>{};
 
     // -- the skill, from the features ------------------------------------------------------------
     const Eigen::Isometry3d base_T_hand = base_T_world * robot.world_T_link(hand);
@@ -512,6 +514,7 @@ inline EpisodeResult run_episode(Task task, const EpisodeObject& tool_object, co
       scene.rim.centre = base_T_world * scene.rim.centre;
       scene.rim.normal = base_T_world.linear() * scene.rim.normal;
       scene.rim.major_direction = base_T_world.linear() * scene.rim.major_direction;
+      scene.head_width = tool_seen.model.parts[static_cast<std::size_t>(tool_seen.features.action_part)].extent(1);
       status = run(make_scrape<kArmDof>(chain, held, scene, base_T_hand * held.features.heel.value, options.scrape));
     } else if (task == Task::scoop) {
       ScoopScene scene;
@@ -528,6 +531,8 @@ inline EpisodeResult run_episode(Task task, const EpisodeObject& tool_object, co
       scene.target = base_T_world * cut_centre;
       scene.length = 2 * options.block.radius * options.block.nx;
       scene.direction = cut_direction;
+      scene.height = 2 * options.block.radius * options.block.nz;
+      scene.blade_depth = tool_seen.model.parts[static_cast<std::size_t>(tool_seen.features.action_part)].extent(1);
       status = run(make_cut<kArmDof>(chain, held, scene, options.cut));
     }
 
@@ -543,8 +548,7 @@ inline EpisodeResult run_episode(Task task, const EpisodeObject& tool_object, co
       result.metric = {"grains held after the lift", static_cast<double>(held_count), static_cast<double>(options.min_grains_held),
                        held_count >= options.min_grains_held};
     } else {
-      const Vector3d normal = Vector3d::UnitZ().cross(cut_direction).normalized();
-      result.metric = block->cut(cut_centre, normal);
+      result.metric = block->cut(joints_to_cut);
     }
     result.success = result.metric.success && status == control::RunnerStatus::finished;
     if (status != control::RunnerStatus::finished) {

@@ -5,8 +5,10 @@
 // off towards the tip, into the container.
 //
 // Beyond the published skill: the edge point is on the rim the container perception measured
-// (not the top of a fitted superparaboloid), and the drag follows the tool's axis as it points
-// across the rim, not a fixed direction of the robot's base.
+// (not the top of a fitted superparaboloid), the drag follows the tool's axis as it points
+// across the rim, not a fixed direction of the robot's base, and a head that would meet the
+// container's wall when tilted into it (a spatula over a mug) goes in flat instead: the face
+// then lies on the rim and the material under it meets the near rim's inner side on the drag.
 #include "tooluse/perception/container.hpp"
 #include "tooluse/skills/skill.hpp"
 
@@ -14,16 +16,33 @@ namespace tooluse::skills {
 
 struct ScrapeParameters {
   double above_height = 0.20;  ///< m above the edge point
-  double drag_length = 0.30;   ///< m along the tool's axis, back over the rim
+  double drag_length = 0.30;   ///< m along the tool's axis, back over the rim, at most
+  /// m the drag carries the tool's action centre (where the material sits) past the rim: a
+  /// longer drag only pulls the tool's tip over the rim, where a spoon's curved bowl catches
+  double drag_beyond = 0.06;
   double tilt = 15.0 * std::numbers::pi / 180;  ///< tip below heel, so the face meets the rim first
+  /// Used instead of `tilt` when the tilted head would not fit the aperture (see scrape_tilt).
+  double flat_tilt = 0.0;
   GoalTolerances tolerances{.position = 0.007};
   control::StopConditions stop{.twist_threshold = 0.002, .activation_distance = 0.15, .timeout_seconds = 30.0};
 };
 
 /// The scene in the chain's root frame: the rim the tool scrapes on.
 struct ScrapeScene {
-  perception::Rim rim;  ///< centre, opening axis and shape, chain root frame
+  perception::Rim rim;      ///< centre, opening axis and shape, chain root frame
+  double head_width = 0;    ///< the tool head's width across its face (0: unknown, the tilt is kept)
 };
+
+/// The tilt the scrape uses: `p.tilt` when the head, its heel on the near rim and tilted, has its
+/// far corners inside the rim shrunk by the depth they reach (a wall no steeper than 45°, which
+/// holds for bowls and pans and errs on the safe side for straight pots); `p.flat_tilt` otherwise.
+inline double scrape_tilt(const perception::Rim& rim, double head_length, double head_width, const ScrapeParameters& p) {
+  if (!(head_width > 0) || !(head_length > 0)) return p.tilt;
+  const double r = std::min(rim.a, rim.b);
+  const double reach = head_length * std::cos(p.tilt), depth = head_length * std::sin(p.tilt);
+  const double corner = std::hypot(r - reach, 0.5 * head_width);
+  return corner < r - depth ? p.tilt : p.flat_tilt;
+}
 
 template <int N>
 auto make_scrape(const kinematics::Chain& chain, const ToolInHand& tool, const ScrapeScene& scene,
@@ -37,14 +56,17 @@ auto make_scrape(const kinematics::Chain& chain, const ToolInHand& tool, const S
   container.rim = scene.rim;
   const Vector3d edge = perception::edge_point(container, root_p_heel_now);
   const Vector3d inwards = horizontal(scene.rim.centre - edge);
+  const auto& f = tool.features;
+  const double tilt = scrape_tilt(scene.rim, std::abs((f.tip.value - f.heel.value).dot(f.major_axis.value)), scene.head_width, p);
   // x: the tool's axis, pointing across the rim into the container and tilted tip-down; z: the
   // face's normal, up; the material sits on the face below.
-  const Vector3d x = std::cos(p.tilt) * inwards - std::sin(p.tilt) * Vector3d::UnitZ();
+  const Vector3d x = std::cos(tilt) * inwards - std::sin(tilt) * Vector3d::UnitZ();
   const Matrix3d goal_R = rotation_from_x_z(x, Vector3d::UnitZ());
 
+  const double drag = std::min(p.drag_length, std::abs((f.action_centre.value - f.heel.value).dot(f.major_axis.value)) + p.drag_beyond);
   std::vector<Goal> goals{{"above", edge + p.above_height * Vector3d::UnitZ(), goal_R},
                           {"edge contact", edge, goal_R},
-                          {"scrape off", edge - p.drag_length * x, goal_R}};
+                          {"scrape off", edge - drag * x, goal_R}};
   control::StopConditions contact = p.stop;
   contact.on_contact = true;
   return goal_skill<N>(chain, tool, tool.link_p(tool.features.heel.value), std::move(goals), p.tolerances, "container", p.stop,
