@@ -396,13 +396,13 @@ inline EpisodeResult run_episode(Task task, const EpisodeObject& tool_object, co
     std::optional<sim::Grains> grains;
     std::optional<sim::CuttableBlock> block;
     const auto& f = tool_seen.features;
+    const perception::ToolPart& action_part = tool_seen.model.parts[static_cast<std::size_t>(f.action_part)];
     const Eigen::Isometry3d world_T_tool = world_T_hand * held.link_T_tool;
     Vector3d cut_centre = Vector3d::Zero(), cut_direction = Vector3d::UnitX();
     if (task == Task::scrape) {
       // on the face that meets the rim: opposite the task frame's z, just clear of the surface
       const Eigen::Isometry3d& tool_T_task = f.tool_T_task.value;
-      const auto& head = tool_seen.model.parts[static_cast<std::size_t>(f.action_part)];
-      const double half_thickness = 0.5 * head.extent(2);
+      const double half_thickness = 0.5 * action_part.extent(2);
       const Vector3d z = tool_T_task.linear().col(2);
       Eigen::Isometry3d tool_T_butter = tool_T_task;
       tool_T_butter.translation() = f.action_centre.value - (half_thickness + 0.0055) * z;
@@ -514,7 +514,7 @@ inline EpisodeResult run_episode(Task task, const EpisodeObject& tool_object, co
       scene.rim.centre = base_T_world * scene.rim.centre;
       scene.rim.normal = base_T_world.linear() * scene.rim.normal;
       scene.rim.major_direction = base_T_world.linear() * scene.rim.major_direction;
-      scene.head_width = tool_seen.model.parts[static_cast<std::size_t>(tool_seen.features.action_part)].extent(1);
+      scene.head_width = action_part.extent(1);
       status = run(make_scrape<kArmDof>(chain, held, scene, base_T_hand * held.features.heel.value, options.scrape));
     } else if (task == Task::scoop) {
       ScoopScene scene;
@@ -523,7 +523,7 @@ inline EpisodeResult run_episode(Task task, const EpisodeObject& tool_object, co
       scene.rim.normal = base_T_world.linear() * scene.rim.normal;
       scene.rim.major_direction = base_T_world.linear() * scene.rim.major_direction;
       scene.depth = seen_container->depth;
-      scene.head_depth = tool_seen.model.parts[static_cast<std::size_t>(tool_seen.features.action_part)].extent(2);
+      scene.head_depth = action_part.extent(2);
       scene.far_direction = horizontal(scene.rim.centre - Vector3d(0, -0.19, 0));
       status = run(make_scoop<kArmDof>(chain, held, scene, options.scoop));
     } else {
@@ -532,7 +532,7 @@ inline EpisodeResult run_episode(Task task, const EpisodeObject& tool_object, co
       scene.length = 2 * options.block.radius * options.block.nx;
       scene.direction = cut_direction;
       scene.height = 2 * options.block.radius * options.block.nz;
-      scene.blade_depth = tool_seen.model.parts[static_cast<std::size_t>(tool_seen.features.action_part)].extent(1);
+      scene.blade_depth = action_part.extent(1);
       status = run(make_cut<kArmDof>(chain, held, scene, options.cut));
     }
 

@@ -48,7 +48,7 @@ auto make_scoop(const kinematics::Chain& chain, const ToolInHand& tool, const Sc
     throw Error("scoop: the container is too shallow (" + std::to_string(scene.depth) + " m deep; the tool's head needs " +
                 std::to_string(p.min_depth + p.bottom_clearance + 0.5 * scene.head_depth) + " m: " + std::to_string(p.min_depth) +
                 " in the material, " + std::to_string(p.bottom_clearance) + " above the bottom, half its own depth)");
-  const double head = std::abs((f.tip.value - f.heel.value).dot(f.major_axis.value));
+  const double head = head_length(f);
   const double aperture = 2 * std::min(scene.rim.a, scene.rim.b);
   if (!(aperture > std::cos(p.insert_pitch) * head + p.sweep))
     throw Error("scoop: the aperture (" + std::to_string(aperture) + " m) is too narrow for a head " + std::to_string(head) +

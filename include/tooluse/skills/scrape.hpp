@@ -57,7 +57,7 @@ auto make_scrape(const kinematics::Chain& chain, const ToolInHand& tool, const S
   const Vector3d edge = perception::edge_point(container, root_p_heel_now);
   const Vector3d inwards = horizontal(scene.rim.centre - edge);
   const auto& f = tool.features;
-  const double tilt = scrape_tilt(scene.rim, std::abs((f.tip.value - f.heel.value).dot(f.major_axis.value)), scene.head_width, p);
+  const double tilt = scrape_tilt(scene.rim, head_length(f), scene.head_width, p);
   // x: the tool's axis, pointing across the rim into the container and tilted tip-down; z: the
   // face's normal, up; the material sits on the face below.
   const Vector3d x = std::cos(tilt) * inwards - std::sin(tilt) * Vector3d::UnitZ();
