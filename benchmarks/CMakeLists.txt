@@ -21,3 +21,6 @@ target_include_directories(bench_sim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
 add_executable(bench_perception perception.bench.cpp)
 target_link_libraries(bench_perception PRIVATE tooluse::perception tooluse::mesh benchmark::benchmark tooluse_build_flags)
+
+add_executable(bench_episode episode.bench.cpp)
+target_link_libraries(bench_episode PRIVATE tooluse::skills benchmark::benchmark tooluse_build_flags)

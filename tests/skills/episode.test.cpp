@@ -1,5 +1,7 @@
 // Skills end to end on the bundled defaults: perception, the PR2 in Bullet, the material's own
 // success measure; and the refusals that must come with a reason instead of a run.
+#include <limits>
+
 #include "tooluse/io/episode_json.hpp"
 #include "tooluse/skills/episode.hpp"
 #undef CHECK
@@ -165,5 +167,15 @@ TEST_CASE("a tool with no part for the task, or a container too shallow, is refu
   SECTION("a scoop needs a container") {
     const auto r = skills::run_episode(Task::scoop, skills::kitchen_tool_object("ladle"), std::nullopt);
     CHECK(r.reason.find("needs a container") != std::string::npos);
+  }
+  SECTION("a collision cell that is not a length is refused before anything runs") {
+    for (double cell : {0.0, -0.01, std::numeric_limits<double>::quiet_NaN(), 1.0}) {
+      skills::EpisodeOptions o;
+      o.tool_collision_cell = cell;
+      const auto r = skills::run_episode(Task::scrape, skills::kitchen_tool_object("spatula_flat"), skills::kitchen_container_object("bowl"), o);
+      CHECK_FALSE(r.success);
+      CHECK(r.reason.find("collision cell") != std::string::npos);
+      CHECK(r.trajectory.empty());
+    }
   }
 }

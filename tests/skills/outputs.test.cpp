@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 
 #include "tooluse/io/episode_json.hpp"
 #include "tooluse/io/episode_picture.hpp"
@@ -64,6 +65,22 @@ TEST_CASE("a scrape's trajectory CSV replays in the simulator to the same end st
     for (const auto& p : paths) CHECK(png_size(p) == std::pair<int, int>(1040, 476));
     io::save_error_plot((dir / "goal_distance.png").string(), recorded);
     CHECK(png_size(dir / "goal_distance.png") == std::pair<int, int>(900, 420));
+  }
+  SECTION("material lost off the table is drawn, but does not reframe the pictures") {
+    auto lost = recorded;
+    for (auto& shot : lost.snapshots) shot.material.push_back(recorded.table_top_centre + Eigen::Vector3d(0.1, 0, -3.0));
+    const auto framed = io::save_phase_pictures((dir / "framed").string(), recorded, tool.mesh, &bowl.mesh);
+    const auto with_lost = io::save_phase_pictures((dir / "lost").string(), lost, tool.mesh, &bowl.mesh);
+    REQUIRE(framed.size() == with_lost.size());
+    auto bytes = [](const std::string& path) {
+      std::ifstream in(path, std::ios::binary);
+      return std::string(std::istreambuf_iterator<char>(in), {});
+    };
+    for (std::size_t k = 0; k < framed.size(); ++k) {
+      INFO(framed[k]);
+      CHECK_FALSE(bytes(framed[k]).empty());
+      CHECK(bytes(framed[k]) == bytes(with_lost[k]));  // the same pixels: the fall 3 m below is out of frame
+    }
   }
   fs::remove_all(dir);
 }

@@ -43,10 +43,16 @@ inline void draw_snapshot(Picture& picture, const skills::EpisodeResult& r, cons
 inline std::vector<std::string> save_phase_pictures(const std::string& dir, const skills::EpisodeResult& r,
                                                     const TriangleMesh& tool_mesh, const TriangleMesh* container_mesh = nullptr) {
   std::filesystem::create_directories(dir);
-  // frame the work space: where the material and the tool were, over the whole episode
+  // frame the work space: where the material and the tool were, over the whole episode; material
+  // spilled off the table (falling past its top or beyond its edges) is drawn but not framed,
+  // else one lost grain shrinks the scene to a speck
   Vector3 lo = Vector3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  const bool table_known = r.table_size.minCoeff() > 0;
+  const Vector3 table_lo = r.table_top_centre - 0.5 * Vector3(r.table_size.x(), r.table_size.y(), 0) - Vector3(0.1, 0.1, 0.05);
+  const Vector3 table_hi = r.table_top_centre + 0.5 * Vector3(r.table_size.x(), r.table_size.y(), 0) + Vector3(0.1, 0.1, 1.0);
   for (const auto& shot : r.snapshots) {
-    for (const auto& m : shot.material) lo = lo.cwiseMin(m), hi = hi.cwiseMax(m);
+    for (const auto& m : shot.material)
+      if (!table_known || ((m - table_lo).minCoeff() >= 0 && (table_hi - m).minCoeff() >= 0)) lo = lo.cwiseMin(m), hi = hi.cwiseMax(m);
     const Vector3 t = shot.world_T_tool.translation();
     lo = lo.cwiseMin(t), hi = hi.cwiseMax(t);
   }

@@ -28,7 +28,7 @@ struct PreprocessOptions {
   int outlier_neighbours = 12;
   double outlier_std_ratio = 2.5;
   int normal_neighbours = 12;
-  std::optional<Vector3> viewpoint;      ///< orient normals towards it (single-view scans)
+  std::optional<Vector3> viewpoint{};    ///< orient normals towards it (single-view scans)
   int min_points = 30;                   ///< fewer than this after cleaning is an error
 };
 

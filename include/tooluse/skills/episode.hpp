@@ -73,7 +73,13 @@ struct EpisodeOptions {
   /// Triangles of the container's collision mesh at most (within 2 cm clustering): Bullet's cost
   /// grows with the triangles near a body, and scans come with tens of thousands.
   int container_triangle_budget = 2000;
-  sim::BlockOptions block{.nx = 8, .ny = 6, .nz = 2, .radius = 0.008};
+  /// The block to cut. Friction 0.5, not the original's 0.1: the product with the table's 0.6 made
+  /// 0.06, ice on steel, and a scanned knife's blade (10 mm thick) pushed the block across the
+  /// table instead of parting it; 0.5 is food on a wooden board.
+  sim::BlockOptions block{.nx = 8, .ny = 6, .nz = 2, .radius = 0.008, .friction = 0.5};
+  /// Cell of the grid that splits the tool's mesh into convex pieces for the simulation: smaller
+  /// keeps shallower hollows (a spoon's bowl) open, at more pieces to collide.
+  double tool_collision_cell = 0.012;
   /// Replays these joint positions instead of running the skill (same scene, same seed): the arm
   /// tracks them with velocity commands, feed-forward plus `replay_gain` times the position error.
   std::optional<JointTrajectory> replay;
@@ -301,6 +307,8 @@ inline EpisodeResult run_episode(Task task, const EpisodeObject& tool_object, co
       }
     }
 
+    if (!(options.tool_collision_cell >= 0.002 && options.tool_collision_cell <= 0.05))
+      return finish("the tool's collision cell must be 2 to 50 mm, not " + detail::metres(options.tool_collision_cell));
     sim::World world;
     const Vector3d table_top = world.options().table_top_centre;
     result.table_top_centre = table_top;
@@ -387,7 +395,7 @@ inline EpisodeResult run_episode(Task task, const EpisodeObject& tool_object, co
                            {"r_gripper_l_finger_joint", 0.1}};
     sim::Robot robot(world, robot_model, ro);
     const Eigen::Isometry3d world_T_hand = robot.world_T_link(hand);
-    btRigidBody* tool_body = world.add_compound("tool", detail::convex_cells(tool_object.mesh, 0.012), 0.12,
+    btRigidBody* tool_body = world.add_compound("tool", detail::convex_cells(tool_object.mesh, options.tool_collision_cell), 0.12,
                                                 world_T_hand * held.link_T_tool, {0.5});
     robot.attach(tool_body, hand);
 
@@ -524,6 +532,7 @@ inline EpisodeResult run_episode(Task task, const EpisodeObject& tool_object, co
       scene.rim.major_direction = base_T_world.linear() * scene.rim.major_direction;
       scene.depth = seen_container->depth;
       scene.head_depth = action_part.extent(2);
+      scene.bowl_depth = action_part.cavity.max_depth;
       scene.far_direction = horizontal(scene.rim.centre - Vector3d(0, -0.19, 0));
       status = run(make_scoop<kArmDof>(chain, held, scene, options.scoop));
     } else {

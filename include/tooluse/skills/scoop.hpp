@@ -6,8 +6,14 @@
 // Beyond the published skill: the point driven is the centre of the tool's bowl, not its tip,
 // and it goes down to the container's measured bottom (less a clearance and half the bowl's
 // depth) rather than 6.5 cm whatever the container; the bowl tilts tip-down when turned so that
-// the handle clears the near rim; a container too shallow or too narrow for the tool's head is
-// refused with the numbers that decide it.
+// the handle clears the near rim, but no further than a shallow bowl can tilt without spilling;
+// the turn ends where the bowl is stopped within a few centimetres of its goal (by the material
+// or the far wall); a container too shallow or too narrow for the tool's head is refused with the
+// numbers that decide it.
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
 #include "tooluse/perception/container.hpp"
 #include "tooluse/skills/skill.hpp"
 
@@ -27,7 +33,9 @@ struct ScoopParameters {
   control::StopConditions above{.twist_threshold = 0.02, .activation_distance = 0.15, .on_contact = true, .timeout_seconds = 30.0};
   // the published 0.03 ends a unit-gain approach 3 cm short, above a shallow material
   control::StopConditions insert{.twist_threshold = 0.005, .activation_distance = 0.20, .timeout_seconds = 20.0};
-  control::StopConditions scoop{.twist_threshold = 0.01, .activation_distance = 0.01, .timeout_seconds = 20.0};
+  // the published 1 cm activation timed out a spoon stopped 2.3 cm short of the goal, its bowl
+  // already level under 11 grains
+  control::StopConditions scoop{.twist_threshold = 0.01, .activation_distance = 0.03, .timeout_seconds = 20.0};
   control::StopConditions lift_stop{.twist_threshold = 0.02, .activation_distance = 0.15, .timeout_seconds = 20.0};
 };
 
@@ -36,7 +44,17 @@ struct ScoopScene {
   double depth = 0;                    ///< measured from the rim to the inner bottom
   Vector3d far_direction = Vector3d::UnitX();  ///< horizontal, from the robot across the container
   double head_depth = 0;               ///< the tool head's depth along its opening: raised by it when turned
+  double bowl_depth = 0;               ///< the hollow's depth (0: unknown, the pitches as given)
 };
+
+/// The most the opening of a bowl `bowl_depth` deep and `head_length` long may tilt while it
+/// carries material: half the mean slope of its wall (2·depth/length), a margin for grains
+/// resting on the wall rather than at the bottom. A ladle (36 mm deep, 87 mm long) may tilt 22°,
+/// a scanned spoon's 3 mm hollow 3°.
+inline double max_bowl_tilt(double bowl_depth, double head_length) {
+  if (!(bowl_depth > 0) || !(head_length > 0)) return std::numbers::pi / 2;
+  return std::atan(bowl_depth / head_length);
+}
 
 template <int N>
 auto make_scoop(const kinematics::Chain& chain, const ToolInHand& tool, const ScoopScene& scene, const ScoopParameters& p = {}) {
@@ -56,8 +74,10 @@ auto make_scoop(const kinematics::Chain& chain, const ToolInHand& tool, const Sc
   const Vector3d u = horizontal(scene.far_direction);
   const Vector3d up = Vector3d::UnitZ();
   const Matrix3d insert_R = rotation_from_x_z(std::cos(p.insert_pitch) * u - std::sin(p.insert_pitch) * up, u);
-  const Matrix3d scoop_R = rotation_from_x_z(std::cos(p.scoop_pitch) * u + std::sin(p.scoop_pitch) * up, up);
-  const Matrix3d lift_R = rotation_from_x_z(std::cos(p.lift_pitch) * u + std::sin(p.lift_pitch) * up, up);
+  const double tilt = max_bowl_tilt(scene.bowl_depth, head);
+  const double scoop_pitch = std::clamp(p.scoop_pitch, -tilt, tilt), lift_pitch = std::clamp(p.lift_pitch, -tilt, tilt);
+  const Matrix3d scoop_R = rotation_from_x_z(std::cos(scoop_pitch) * u + std::sin(scoop_pitch) * up, up);
+  const Matrix3d lift_R = rotation_from_x_z(std::cos(lift_pitch) * u + std::sin(lift_pitch) * up, up);
   // the bowl starts on the near side so that the sweep ends short of the far wall
   const Vector3d in = scene.rim.centre - depth * up - 0.5 * p.sweep * u;
   std::vector<Goal> goals{{"above", scene.rim.centre + p.above_height * up - 0.5 * p.sweep * u, insert_R},
