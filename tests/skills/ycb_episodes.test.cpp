@@ -1,5 +1,9 @@
 // Episodes on the YCB scans (registered only when the assets folder exists): meshes the project
 // never generated, perceived from simulated scans, run on the simulated PR2.
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
 #include "tooluse/geometry/mesh_io.hpp"
 #include "tooluse/skills/episode.hpp"
 #undef CHECK
@@ -23,4 +27,35 @@ TEST_CASE("YCB: the spatula and the knife scrape butter into the YCB bowl and mu
       CHECK(r.metric.value == 1.0);  // the butter is inside the container's footprint and height
       CHECK(r.success);
     }
+}
+
+TEST_CASE("YCB: the knife cuts the block, tip-down", "[skills][sim][assets]") {
+  const auto r = skills::run_episode(Task::cut, ycb("032_knife"), std::nullopt);
+  INFO(r.reason);
+  REQUIRE(r.phases.size() == 3);
+  CHECK(r.metric.value == 0.0);  // no glue joint left among those across the blade's plane at rest
+  CHECK(r.success);
+}
+
+TEST_CASE("YCB: the spoon scoops grains from the YCB bowl, its shallow bowl held level", "[skills][sim][assets]") {
+  // The scan's bowl is a 3 mm hollow (a lump fills the rest of it): found fit to scoop on this
+  // seed's scan (not on seeds 1 and 2), and it holds few of the 16 mm grains.
+  const auto r = skills::run_episode(Task::scoop, ycb("031_spoon"), ycb("024_bowl"));
+  INFO(r.reason);
+  REQUIRE(r.phases.size() == 4);
+  CHECK(r.metric.value >= r.metric.threshold);
+  CHECK(r.success);
+  // while lifting, the opening stayed within 10° of vertical (the tilt a 3 mm hollow allows, 3°,
+  // and the controller's lag), where the ladle's 20° spilled every grain
+  const auto& lift = r.phases.back();
+  REQUIRE(lift.name == "lift");
+  const double allowed = 10.0 * std::numbers::pi / 180;
+  int frames = 0;
+  for (const auto& frame : r.trajectory) {
+    if (frame.time < lift.start_time + 0.5 || frame.time > lift.end_time) continue;
+    const Eigen::Vector3d up = frame.world_T_tool.linear() * r.tool_features.scoop_up.value;
+    CHECK(std::acos(std::clamp(up.normalized().z(), -1.0, 1.0)) < allowed);
+    ++frames;
+  }
+  CHECK(frames > 10);
 }
