@@ -179,3 +179,42 @@ TEST_CASE("a tool with no part for the task, or a container too shallow, is refu
     }
   }
 }
+
+TEST_CASE("a shallow bowl is turned and lifted no further from level than its depth allows", "[skills]") {
+  const auto robot = kinematics::parse_urdf(robots::pr2_urdf);
+  const auto chain = kinematics::Chain::build(robot, "base_link", "r_gripper_tool_frame");
+  const TriangleMesh mesh = skills::kitchen_tool_object("ladle").mesh;
+  const Eigen::Vector3d c = 0.5 * (mesh.vertices.rowwise().minCoeff() + mesh.vertices.rowwise().maxCoeff());
+  const auto seen = perception::perceive_tool(scan_mesh(mesh, skills::detail::views_around(c, 0.5), DepthCamera{}, 0).points, Task::scoop);
+  REQUIRE(seen.features.usable);
+  skills::ToolInHand held;
+  held.features = seen.features;
+  held.link_T_tool = skills::gripper_T_tool_from_grasp(seen.features);
+  skills::ScoopScene scene;
+  scene.rim.centre = Eigen::Vector3d(0.6, -0.2, 0.75);
+  scene.rim.a = scene.rim.b = 0.1;
+  scene.depth = 0.08;
+  scene.head_depth = 0.03;
+  const skills::ScoopParameters p;
+  const double length = skills::head_length(seen.features);
+  REQUIRE(length > 0.05);
+  // the tool's axis below horizontal (tip down), and the opening's angle from vertical
+  auto pitch_down = [](const skills::Goal& g) { return std::asin(-g.goal_R.col(0).z()); };
+  auto opening_tilt = [](const skills::Goal& g) { return std::acos(std::clamp(g.goal_R.col(2).z(), -1.0, 1.0)); };
+  for (const double bowl : {0.0, 0.0355, 0.003}) {
+    INFO("bowl depth " << bowl);
+    scene.bowl_depth = bowl;
+    const auto skill = skills::make_scoop<8>(chain, held, scene, p);
+    REQUIRE(skill.goals.size() == 4);
+    for (int k : {2, 3}) {  // the turn and the lift
+      const auto& g = skill.goals[static_cast<std::size_t>(k)];
+      INFO(g.phase);
+      CHECK(pitch_down(g) > 0);
+      CHECK(opening_tilt(g) == Approx(pitch_down(g)).margin(1e-9));
+      if (bowl == 0.003)  // tilted, the far lip drops by the hollow's depth over the head's length
+        CHECK(std::tan(pitch_down(g)) * length == Approx(bowl).margin(1e-9));
+      else  // unknown depth, or a ladle deep enough: the 20° that lets the handle clear the rim
+        CHECK(pitch_down(g) == Approx(-p.scoop_pitch).margin(1e-9));
+    }
+  }
+}
