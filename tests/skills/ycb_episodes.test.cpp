@@ -29,7 +29,7 @@ TEST_CASE("YCB: the spatula and the knife scrape butter into the YCB bowl and mu
     }
 }
 
-TEST_CASE("YCB: the knife cuts the block, tip-down", "[skills][sim][assets]") {
+TEST_CASE("YCB: the knife cuts the block", "[skills][sim][assets]") {
   const auto r = skills::run_episode(Task::cut, ycb("032_knife"), std::nullopt);
   INFO(r.reason);
   REQUIRE(r.phases.size() == 3);
