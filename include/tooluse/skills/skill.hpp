@@ -41,10 +41,10 @@ inline Eigen::Isometry3d gripper_T_tool_from_grasp(const perception::ToolFeature
   return gripper_T_grasp * f.grasp_frame.value.inverse();
 }
 
-/// A rotation with the given x axis and z as close to `z_hint` as the x axis allows.
 /// The acting part's length from heel to tip along the tool's major axis.
 inline double head_length(const perception::ToolFeatures& f) { return std::abs((f.tip.value - f.heel.value).dot(f.major_axis.value)); }
 
+/// A rotation with the given x axis and z as close to `z_hint` as the x axis allows.
 inline Matrix3d rotation_from_x_z(const Vector3d& x_axis, const Vector3d& z_hint) {
   const Vector3d x = x_axis.normalized();
   Vector3d z = z_hint - z_hint.dot(x) * x;
