@@ -72,8 +72,9 @@ class Estimator {
     state.shape = state.shape.cwiseMax(lower_).cwiseMin(bound_);
     EstimatorReport report;
     double outlier_ratio = options.initial_outlier_ratio;
-    // residuals_ always holds the residuals at `state`: each accepted LM step leaves them behind.
-    evaluate(points, state, residuals_, nullptr);
+    // residuals_, jacobians_ and shape_points_ always hold the values at `state`: an accepted LM
+    // step evaluates its trial with derivatives and keeps them, so the next step evaluates nothing.
+    evaluate(points, state, residuals_, &jacobians_);
     double sigma2 = std::max(residuals_.squaredNorm() / (3.0 * static_cast<double>(n)), square(options.min_sigma));
     double previous_nll = std::numeric_limits<double>::infinity();
     double lambda = 1e-3;
@@ -128,12 +129,16 @@ class Estimator {
   // to `factor` times the extent of the likely inliers along the shape's axes.
   void bound_scales_by_extent(const Eigen::Ref<const Points3>& points, State& state, double factor) {
     if (!(factor > 0.0)) return;
-    shape_points_.noalias() = state.world_R_shape.transpose() * (points.colwise() - state.world_t_shape);
+    // shape_points_ holds the points in the frame of `state` (kept by every evaluation).
     Eigen::Vector3d extent = Eigen::Vector3d::Zero();
     for (Eigen::Index i = 0; i < points.cols(); ++i)
       if (weights_(i) > 0.5) extent = extent.cwiseMax(shape_points_.col(i).cwiseAbs());
     bound_.template head<3>() = (factor * extent).cwiseMax(lower_.template head<3>()).cwiseMin(upper_.template head<3>());
-    state.shape.template head<3>() = state.shape.template head<3>().cwiseMin(bound_.template head<3>());
+    const Eigen::Vector3d clamped = state.shape.template head<3>().cwiseMin(bound_.template head<3>());
+    if (clamped != state.shape.template head<3>()) {
+      state.shape.template head<3>() = clamped;
+      evaluate(points, state, residuals_, &jacobians_);  // the shape moved: its residuals with it
+    }
   }
 
   // Fills weights_ from residuals_; returns the mixture's negative log-likelihood.
@@ -149,7 +154,6 @@ class Estimator {
 
   // One damped Gauss-Newton step with bounds by projection; returns false once it stalls.
   bool levenberg_marquardt_step(const Eigen::Ref<const Points3>& points, State& state, double& lambda) {
-    evaluate(points, state, residuals_, &jacobians_);
     const Eigen::Index n = points.cols();
     // Rows of the full Jacobian, one column per point: shape, translation, rotation.
     // shape_p = R^T (p - t): d/dt = -R^T; a right perturbation R Exp(d) gives d shape_p = shape_p x d.
@@ -183,12 +187,18 @@ class Estimator {
       if (angle > 1e-15) {
         candidate.world_R_shape = state.world_R_shape * Eigen::AngleAxisd(angle, rotation / angle).toRotationMatrix();
       }
-      evaluate(points, candidate, trial_, nullptr);
+      // Trials are evaluated with their derivatives: most are accepted, and the next step starts
+      // from them.
+      trial_points_.swap(shape_points_);
+      evaluate(points, candidate, trial_, &trial_jacobians_);
+      trial_points_.swap(shape_points_);
       const double new_cost = weights_.dot(trial_.cwiseProduct(trial_));
       if (new_cost < cost) {
         const bool progress = (cost - new_cost) > 1e-10 * cost;
         state = candidate;
         residuals_.swap(trial_);
+        shape_points_.swap(trial_points_);
+        std::swap(jacobians_, trial_jacobians_);
         lambda = std::max(lambda * 0.3, 1e-9);
         return progress;
       }
@@ -199,8 +209,8 @@ class Estimator {
 
   ShapeResidual residual_;
   ShapeVector lower_, upper_, bound_;  // bound_: upper_ tightened by the inliers' extent
-  BatchJacobians<K> jacobians_;
-  Points3 shape_points_;
+  BatchJacobians<K> jacobians_, trial_jacobians_;
+  Points3 shape_points_, trial_points_;
   Eigen::Matrix<double, N, Eigen::Dynamic> full_, weighted_;
   Eigen::VectorXd residuals_, trial_, weights_;
   Eigen::ArrayXd log_in_, log_out_, log_total_;

@@ -55,6 +55,9 @@ struct FitOptions {
   int switch_rounds = 1;          ///< rounds of similarity switches
   int switch_probe_iterations = 6;   ///< EM steps a switch gets before it must show promise
   double switch_probe_margin = 0.5;  ///< how far behind (nats per point) a probed switch may be
+  /// Only starts that ended within this many nats per point of the best are switched from: the
+  /// e -> 2 - e twin of a far worse solution has never overtaken the best in the recovery sweep.
+  double switch_source_margin = 1.0;
   std::uint64_t seed = 0;         ///< of the subsampling permutation
   /// EM settings for the starts and switches (coarse) and for the final refinement.
   EstimatorOptions explore_estimator{.max_em_iterations = 20, .tolerance = 1e-3};
@@ -268,7 +271,8 @@ class ModelFitter {
       lower.template tail<2>() << -1.0 / frame.extent, -4.0 * std::numbers::pi;
       upper.template tail<2>() << 1.0 / frame.extent, 4.0 * std::numbers::pi;
     }
-    estimator_ = std::make_unique<Estimator<Residual>>(Residual{}, lower, upper);
+    lower_ = lower;
+    upper_ = upper;
   }
 
   Candidate run(const Eigen::Ref<const Points3>& points, const State& start, int& iterations, int& runs,
@@ -277,7 +281,9 @@ class ModelFitter {
     EstimatorOptions settings = refine ? options_.refine_estimator : options_.explore_estimator;
     if (max_em_iterations > 0) settings.max_em_iterations = max_em_iterations;
     settings.min_sigma = options_.min_sigma_over_extent * frame_.extent;  // unit-free
-    const EstimatorReport report = estimator_->run(points, state, frame_.log_outlier_density(points), settings);
+    Workspace& w = workspace_for(points);
+    const EstimatorReport report = w.estimator->run(points, state, w.log_outlier_density, settings);
+    last_ = w.estimator.get();
     iterations += report.lm_iterations;
     ++runs;
     Candidate c;
@@ -298,12 +304,35 @@ class ModelFitter {
     return s;
   }
 
-  Estimator<Residual>& estimator() { return *estimator_; }
+  /// The estimator of the last run (its weights are that run's posteriors).
+  Estimator<Residual>& estimator() { return *last_; }
 
  private:
+  // One estimator per point set (explore, probe, refine): each keeps its buffers at its own size
+  // and the set's outlier densities, so alternating runs neither reallocate nor recompute them.
+  struct Workspace {
+    const double* data = nullptr;
+    Eigen::Index cols = 0, stride = 0;
+    std::unique_ptr<Estimator<Residual>> estimator;
+    Eigen::VectorXd log_outlier_density;
+  };
+  Workspace& workspace_for(const Eigen::Ref<const Points3>& points) {
+    for (auto& w : workspaces_)
+      if (w.data == points.data() && w.cols == points.cols() && w.stride == points.outerStride()) return w;
+    Workspace& w = workspaces_.emplace_back();
+    w.data = points.data();
+    w.cols = points.cols();
+    w.stride = points.outerStride();
+    w.estimator = std::make_unique<Estimator<Residual>>(Residual{}, lower_, upper_);
+    w.log_outlier_density = frame_.log_outlier_density(points);
+    return w;
+  }
+
   const RobustFrame& frame_;
   const FitOptions& options_;
-  std::unique_ptr<Estimator<Residual>> estimator_;
+  Eigen::Matrix<double, K, 1> lower_, upper_;
+  std::vector<Workspace> workspaces_;
+  Estimator<Residual>* last_ = nullptr;
 };
 
 /// Starts for closed shapes: each principal axis as z, sphere-like exponents, PCA extents.
@@ -566,6 +595,9 @@ inline FitResult fit(const Eigen::Ref<const Points3>& cloud, const FitOptions& o
       for (int round = 0; options.similarity_switching && round < options.switch_rounds && !pool.empty(); ++round) {
         std::vector<Explored> improved;
         for (const auto& e : pool) {
+          if (e.candidate.report.negative_log_likelihood - best.report.negative_log_likelihood >
+              options.switch_source_margin * static_cast<double>(explore.cols()))
+            continue;
           const double margin = 1e-6 * static_cast<double>(explore.cols());
           for (const auto& similar : similar_shapes(ModelFitter<SuperellipsoidModel>::from(e.candidate), explore, e.weights)) {
             // A short probe first: switches that are far behind after a few EM steps are dropped.
