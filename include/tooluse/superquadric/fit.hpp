@@ -53,8 +53,8 @@ struct FitOptions {
   double exponent_max = 2.0;
   bool similarity_switching = true;
   int switch_rounds = 1;          ///< rounds of similarity switches
-  int switch_probe_iterations = 6;   ///< EM steps a switch gets before it must show promise
-  double switch_probe_margin = 0.5;  ///< how far behind (nats per point) a probed switch may be
+  int probe_iterations = 6;     ///< EM steps a start or a switch gets before it must show promise
+  double probe_margin = 0.5;    ///< how far behind (nats per point) a probed start or switch may be
   /// Only starts that ended within this many nats per point of the best are switched from: the
   /// e -> 2 - e twin of a far worse solution has never overtaken the best in the recovery sweep.
   double switch_source_margin = 1.0;
@@ -467,6 +467,35 @@ inline bool better(const Candidate& a, const Candidate& b) {
   return a.report.negative_log_likelihood < b.report.negative_log_likelihood;
 }
 
+/// Every other point of `points` (a strided view, no copy): the set short probes run on.
+inline Eigen::Map<const Points3, 0, Eigen::OuterStride<>> probe_view(const Points3& points) {
+  return {points.data(), 3, (points.cols() + 1) / 2, Eigen::OuterStride<>(6)};
+}
+
+/// The best of several starts on `explore`: each start first gets a short probe on every other
+/// point, and only those within `probe_margin` nats per point of the best probe run on. Starts
+/// in a wrong basin spend most of their EM steps going nowhere; a probe tells them apart.
+template <class Model>
+Candidate best_of_starts(ModelFitter<Model>& fitter, const std::vector<ShapeState<Model::kShapeParameters>>& starts,
+                         const Points3& explore, const FitOptions& options, int& iterations, int& runs) {
+  const auto probe = probe_view(explore);
+  std::vector<Candidate> probed;
+  double best_probe = std::numeric_limits<double>::infinity();
+  for (const auto& start : starts) {
+    probed.push_back(fitter.run(probe, start, iterations, runs, false, options.probe_iterations));
+    best_probe = std::min(best_probe, probed.back().report.negative_log_likelihood);
+  }
+  Candidate best;
+  bool first = true;
+  for (const auto& p : probed) {
+    if ((p.report.negative_log_likelihood - best_probe) / static_cast<double>(probe.cols()) > options.probe_margin) continue;
+    Candidate c = fitter.run(explore, ModelFitter<Model>::from(p), iterations, runs);
+    if (first || better(c, best)) best = c;
+    first = false;
+  }
+  return best;
+}
+
 inline int parameter_count(ModelKind kind) {
   return kind == ModelKind::tapered_superellipsoid || kind == ModelKind::bent_superellipsoid ? 13 : 11;
 }
@@ -589,9 +618,7 @@ inline FitResult fit(const Eigen::Ref<const Points3>& cloud, const FitOptions& o
         if (!seen) distinct.push_back(e);
       }
       pool = std::move(distinct);
-      // Probes see every other explore point (a strided view, no copy).
-      const Eigen::Map<const Points3, 0, Eigen::OuterStride<>> probe_points(explore.data(), 3, (explore.cols() + 1) / 2,
-                                                                           Eigen::OuterStride<>(6));
+      const auto probe_points = probe_view(explore);
       for (int round = 0; options.similarity_switching && round < options.switch_rounds && !pool.empty(); ++round) {
         std::vector<Explored> improved;
         for (const auto& e : pool) {
@@ -601,10 +628,10 @@ inline FitResult fit(const Eigen::Ref<const Points3>& cloud, const FitOptions& o
           const double margin = 1e-6 * static_cast<double>(explore.cols());
           for (const auto& similar : similar_shapes(ModelFitter<SuperellipsoidModel>::from(e.candidate), explore, e.weights)) {
             // A short probe first: switches that are far behind after a few EM steps are dropped.
-            Candidate c = fitter.run(probe_points, similar, iterations, runs, false, options.switch_probe_iterations);
+            Candidate c = fitter.run(probe_points, similar, iterations, runs, false, options.probe_iterations);
             const double behind = c.report.negative_log_likelihood / static_cast<double>(probe_points.cols()) -
                                   e.candidate.report.negative_log_likelihood / static_cast<double>(explore.cols());
-            if (behind > options.switch_probe_margin) continue;
+            if (behind > options.probe_margin) continue;
             c = fitter.run(explore, ModelFitter<SuperellipsoidModel>::from(c), iterations, runs);
             if (c.report.negative_log_likelihood < e.candidate.report.negative_log_likelihood - margin) {
               if (better(c, best)) best = c;
@@ -626,41 +653,33 @@ inline FitResult fit(const Eigen::Ref<const Points3>& cloud, const FitOptions& o
       const ShapeState<5> along = longest_axis_as_z(ModelFitter<SuperellipsoidModel>::from(base));
       if (taper) {
         ModelFitter<TaperedSuperellipsoidModel> tapered(frame, options);
-        Candidate best_tapered;
+        std::vector<ShapeState<7>> starts;
         for (int k = 0; k < 3; ++k) {  // no taper, and tapering either way
-          ShapeState<7> s;
+          ShapeState<7>& s = starts.emplace_back();
           s.shape << along.shape, 0.3 * (k - 1), 0.3 * (k - 1);
           s.world_R_shape = along.world_R_shape;
           s.world_t_shape = along.world_t_shape;
-          Candidate c = tapered.run(explore, s, iterations, runs);
-          if (k == 0 || better(c, best_tapered)) best_tapered = c;
         }
+        const Candidate best_tapered = best_of_starts(tapered, starts, explore, options, iterations, runs);
         finals.push_back(
             tapered.run(refine, ModelFitter<TaperedSuperellipsoidModel>::from(best_tapered), iterations, runs, true));
       }
       if (bend) {
         ModelFitter<BentSuperellipsoidModel> bent(frame, options);
-        Candidate best_bent;
+        std::vector<ShapeState<7>> starts;
         for (int k = 0; k < 4; ++k) {  // a slight bend towards each side
-          ShapeState<7> s;
+          ShapeState<7>& s = starts.emplace_back();
           s.shape << along.shape, 0.3 / along.shape(2), k * std::numbers::pi / 2;
           s.world_R_shape = along.world_R_shape;
           s.world_t_shape = along.world_t_shape;
-          Candidate c = bent.run(explore, s, iterations, runs);
-          if (k == 0 || better(c, best_bent)) best_bent = c;
         }
+        const Candidate best_bent = best_of_starts(bent, starts, explore, options, iterations, runs);
         finals.push_back(bent.run(refine, ModelFitter<BentSuperellipsoidModel>::from(best_bent), iterations, runs, true));
       }
     }
     if (wants_open) {
       ModelFitter<SuperparaboloidModel> fitter(frame, options);
-      Candidate best;
-      bool first = true;
-      for (const auto& start : open_starts(frame)) {
-        Candidate c = fitter.run(explore, start, iterations, runs);
-        if (first || better(c, best)) best = c;
-        first = false;
-      }
+      const Candidate best = best_of_starts(fitter, open_starts(frame), explore, options, iterations, runs);
       Candidate open = fitter.run(refine, ModelFitter<SuperparaboloidModel>::from(best), iterations, runs, true);
       rim_at_data(open, refine, fitter.estimator().weights());
       finals.push_back(open);
