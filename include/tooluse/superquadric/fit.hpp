@@ -55,8 +55,8 @@ struct FitOptions {
   int switch_rounds = 1;          ///< rounds of similarity switches
   int probe_iterations = 6;     ///< EM steps a start or a switch gets before it must show promise
   double probe_margin = 0.5;    ///< how far behind (nats per point) a probed start or switch may be
-  /// Only starts that ended within this many nats per point of the best are switched from: the
-  /// e -> 2 - e twin of a far worse solution has never overtaken the best in the recovery sweep.
+  /// Only starts that ended within this many nats per point of the best are switched from:
+  /// skipping the others changed none of the 500 results of the recovery sweep.
   double switch_source_margin = 1.0;
   std::uint64_t seed = 0;         ///< of the subsampling permutation
   /// EM settings for the starts and switches (coarse) and for the final refinement.
