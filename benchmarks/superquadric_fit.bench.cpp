@@ -1,5 +1,6 @@
 // Superquadric fitting: time against point count per model family, the Ceres-solver backend on
-// the same clouds, and the EMS recovery protocol per condition (success rate, median time).
+// the same clouds, the EMS recovery protocol per condition (success rate, median time), and what
+// bounds the harder conditions (the estimator started from the true shape).
 //   bench_superquadric_fit --benchmark_filter=Fit
 #include <benchmark/benchmark.h>
 
@@ -82,3 +83,44 @@ BENCHMARK(BM_Recovery)->ArgsProduct({{0, 1, 2, 3, 4}, {100}})->Iterations(1)->Un
 }  // namespace
 
 BENCHMARK_MAIN();
+
+// What bounds a condition's success: the estimator run from the true shape (on the fit's own
+// refinement subsample and outlier model). `truth_start_pct` counts the cases where even that run
+// ends within the protocol's tolerance; `search_failures` those the fit missed although the true
+// shape's optimum is within tolerance and more likely than the fit's.
+void BM_RecoveryFromTruth(benchmark::State& state) {
+  namespace d = sq::detail;
+  const auto condition = static_cast<sq::RecoveryCondition>(state.range(0));
+  const int cases = static_cast<int>(state.range(1));
+  int within = 0, search_failures = 0;
+  for (auto _ : state) {
+    within = search_failures = 0;
+    for (int k = 0; k < cases; ++k) {
+      const sq::RecoveryCase c = sq::make_recovery_case(condition, 1000 + static_cast<std::uint64_t>(k));
+      const sq::FitOptions options;
+      const sq::FitResult fitted = sq::fit(c.cloud, options);
+      const d::RobustFrame frame = d::robust_frame(c.cloud);
+      const tooluse::Points3 refine = d::subsample(c.cloud, options.max_final_points, options.seed + 1);
+      d::ModelFitter<sq::SuperellipsoidModel> fitter(frame, options);
+      auto start_at = [](const sq::SuperquadricModel& m) {
+        sq::ShapeState<5> s;
+        s.shape << m.scale, m.e1, m.e2;
+        s.world_R_shape = m.world_T_shape.linear();
+        s.world_t_shape = m.world_T_shape.translation();
+        return s;
+      };
+      int iterations = 0, runs = 0;
+      const d::Candidate from_truth = fitter.run(refine, start_at(c.truth), iterations, runs, true);
+      const d::Candidate from_fit = fitter.run(refine, start_at(fitted.model), iterations, runs, true);
+      const bool truth_ok = sq::recovery_error(c.truth, d::to_model(from_truth)) < 0.05;
+      within += truth_ok;
+      search_failures += truth_ok && sq::recovery_error(c.truth, fitted.model) >= 0.05 &&
+                         from_truth.report.negative_log_likelihood <
+                             from_fit.report.negative_log_likelihood - 1e-3 * static_cast<double>(refine.cols());
+    }
+  }
+  state.SetLabel(std::string(sq::to_string(condition)));
+  state.counters["truth_start_pct"] = 100.0 * within / cases;
+  state.counters["search_failures"] = search_failures;
+}
+BENCHMARK(BM_RecoveryFromTruth)->ArgsProduct({{2, 3}, {100}})->Iterations(1)->Unit(benchmark::kMillisecond);
