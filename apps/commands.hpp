@@ -6,11 +6,13 @@
 
 struct RunArguments {
   std::string task = "scrape", tool, container, tool_cloud, container_cloud, out_dir, replay;
+  std::vector<std::string> settings;  ///< NAME=VALUE
   std::uint64_t seed = 0;
   bool json = false, pictures = true;
 };
 struct TrialsArguments {
   std::string task = "scrape", tools, containers, shard, out;
+  std::vector<std::string> settings;  ///< NAME=VALUE
   int seeds = 1;
 };
 struct ReportArguments {
@@ -21,3 +23,4 @@ struct ReportArguments {
 int run_episode_command(const RunArguments& arguments);
 int run_trials_command(const TrialsArguments& arguments);
 int run_report_command(const ReportArguments& arguments);
+int run_settings_command(const std::string& task);

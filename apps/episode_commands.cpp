@@ -17,6 +17,7 @@
 #include "tooluse/io/episode_picture.hpp"
 #include "tooluse/io/plot.hpp"
 #include "tooluse/perception/cloud_io.hpp"
+#include "tooluse/skills/settings.hpp"
 
 namespace sk = tooluse::skills;
 namespace fs = std::filesystem;
@@ -97,21 +98,49 @@ void progress(int done, int total, const std::string& last) {
   std::fflush(stderr);
 }
 
+/// The options with the command line's settings applied, and those settings as JSON (recorded
+/// with every result, so that a results file says what it was made with).
+std::pair<sk::EpisodeOptions, nlohmann::json> episode_options(const std::vector<std::string>& settings) {
+  sk::EpisodeOptions options;
+  nlohmann::json applied = nlohmann::json::object();
+  for (const auto& s : settings) {
+    sk::set_episode_option(options, s);
+    const std::string name = s.substr(0, s.find('='));
+    for (const auto& known : sk::episode_settings())
+      if (known.name == name) applied[name] = known.get(options);
+  }
+  return {options, applied};
+}
+
 }  // namespace
+
+int run_settings_command(const std::string& task) {
+  const sk::EpisodeOptions defaults;
+  std::printf("%-36s %12s  %-10s %s\n", "name", "default", "unit", "meaning");
+  for (const auto& s : sk::episode_settings()) {
+    const std::string group = s.name.substr(0, s.name.find('.'));
+    const bool shared = group == "episode";
+    const bool of_task = group == task || (task == "scoop" && group == "grains") || (task == "cut" && group == "block");
+    if (!task.empty() && !shared && !of_task) continue;
+    std::printf("%-36s %12g  %-10s %s\n", s.name.c_str(), s.get(defaults), s.unit.c_str(), s.description.c_str());
+  }
+  return 0;
+}
 
 int run_episode_command(const RunArguments& a) {
   const tooluse::Task task = tooluse::parse_task(a.task);
   const auto scene = sk::default_scene(task);
   const std::string tool = a.tool.empty() ? scene.tool : a.tool;
   const std::string container = a.container.empty() && task != tooluse::Task::cut ? scene.container : a.container;
-  sk::EpisodeOptions options;
+  auto [options, settings] = episode_options(a.settings);
   options.seed = a.seed;
   if (!a.replay.empty()) options.replay = tooluse::io::read_trajectory_csv(a.replay);
   std::optional<sk::EpisodeObject> c;
   if (task != tooluse::Task::cut) c = episode_object(container, false, a.container_cloud);
   const sk::EpisodeObject t = episode_object(tool, true, a.tool_cloud);
   const sk::EpisodeResult r = sk::run_episode(task, t, c, options);
-  const nlohmann::json j = tooluse::io::to_json(r);
+  nlohmann::json j = tooluse::io::to_json(r);
+  if (!settings.empty()) j["settings"] = settings;
   std::vector<std::string> pictures;
   if (!a.out_dir.empty()) {
     fs::create_directories(a.out_dir);
@@ -149,6 +178,7 @@ int run_trials_command(const TrialsArguments& a) {
       throw tooluse::Error("--shard must be I/N with 0 <= I < N, got '" + a.shard + "'");
   }
   if (a.seeds < 1) throw tooluse::Error("--seeds must be at least 1");
+  const auto [base_options, settings] = episode_options(a.settings);  // a bad setting stops the sweep before it starts
   const auto tools = expand_sources(a.tools, true);
   const std::vector<std::string> containers =
       task == tooluse::Task::cut ? std::vector<std::string>{""} : expand_sources(a.containers.empty() ? "kitchen" : a.containers, false);
@@ -176,7 +206,7 @@ int run_trials_command(const TrialsArguments& a) {
     try {
       std::optional<sk::EpisodeObject> c;
       if (task != tooluse::Task::cut) c = episode_object(trial.container, false, "");
-      sk::EpisodeOptions options;
+      sk::EpisodeOptions options = base_options;
       options.seed = static_cast<std::uint64_t>(trial.seed);
       line = tooluse::io::to_json(sk::run_episode(task, episode_object(trial.tool, true, ""), c, options));
     } catch (const std::exception& e) {  // a file that does not load is a failed trial, not a failed sweep
@@ -184,6 +214,7 @@ int run_trials_command(const TrialsArguments& a) {
               {"success", false}, {"reason", e.what()}};
     }
     line["seed"] = trial.seed;
+    if (!settings.empty()) line["settings"] = settings;
     line["tool_source"] = trial.tool;
     if (!trial.container.empty()) line["container_source"] = trial.container;
     out << line.dump() << '\n' << std::flush;

@@ -5,8 +5,10 @@
 //   tooluse features container CLOUD [--query X Y Z] [--json] [--picture FILE.png]
 //   tooluse run --task scrape|scoop|cut [--tool MESH|NAME] [--container MESH|NAME]
 //               [--tool-cloud CLOUD] [--container-cloud CLOUD] [--seed N] [--json] [--out DIR]
-//               [--no-pictures] [--replay TRAJECTORY.csv]
+//               [--no-pictures] [--replay TRAJECTORY.csv] [--set NAME=VALUE]...
 //   tooluse trials --task T --tools LIST --containers LIST [--seeds K] [--shard I/N] --out F.jsonl
+//                  [--set NAME=VALUE]...
+//   tooluse settings [--task T]
 //   tooluse report F.jsonl... [--picture HEAT.png]
 // CLOUD is a PLY, PCD or XYZ file in metres, or kitchen:NAME for a bundled procedural object
 // (scanned by the simulated depth camera, or sampled whole with --complete).
@@ -194,6 +196,7 @@ int main(int argc, char** argv) {
   run->add_option("--out", ra.out_dir, "write result.json, trajectory.csv and the pictures here");
   run->add_flag("!--no-pictures", ra.pictures, "with --out: no scene pictures and no goal-distance plot");
   run->add_option("--replay", ra.replay, "play this trajectory CSV (as written by --out) instead of the skill");
+  run->add_option("--set", ra.settings, "NAME=VALUE: change one of the episode's options (tooluse settings lists them)");
 
   auto* trials = app.add_subcommand("trials", "run a sweep of episodes: every tool with every container and seed, one JSON line each");
   TrialsArguments ta;
@@ -203,6 +206,12 @@ int main(int argc, char** argv) {
   trials->add_option("--seeds", ta.seeds, "seeds 0..K-1 per pair")->capture_default_str();
   trials->add_option("--shard", ta.shard, "I/N: run only trials I, I+N, I+2N, ... (0 <= I < N), for parallel jobs");
   trials->add_option("--out", ta.out, "results file, one JSON line per trial (default: standard output)");
+  trials->add_option("--set", ta.settings, "NAME=VALUE: change one of every episode's options (tooluse settings lists them)");
+
+  auto* settings = app.add_subcommand("settings", "the options --set can change: name, default value, unit, meaning");
+  std::string settings_task;
+  settings->add_option("--task", settings_task, "only this skill's options and the shared ones")
+      ->check(CLI::IsMember({"scrape", "scoop", "cut"}));
 
   auto* report = app.add_subcommand("report", "success tables (Markdown) and heat maps (PNG) from trial results");
   ReportArguments rep;
@@ -232,6 +241,7 @@ int main(int argc, char** argv) {
     if (run->parsed()) return run_episode_command(ra);
     if (trials->parsed()) return run_trials_command(ta);
     if (report->parsed()) return run_report_command(rep);
+    if (settings->parsed()) return run_settings_command(settings_task);
     if (fit->parsed()) return run_fit(cloud_path, model, json, surface, seed);
     if (tool->parsed()) return run_tool_features(cloud_path, task, json, picture, complete);
     if (container->parsed()) return run_container_features(cloud_path, query, json, picture, complete);

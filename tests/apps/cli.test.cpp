@@ -6,6 +6,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "tooluse/superquadric/sampling.hpp"
 
@@ -149,6 +151,35 @@ TEST_CASE("tooluse run, trials and report explain bad input", "[cli][skills]") {
     const Run r = run("report cli_bad_results.jsonl");
     CHECK(r.exit_code == 1);
     CHECK_THAT(r.out, Catch::Contains("line 2 is not JSON"));
+  }
+}
+
+TEST_CASE("tooluse settings lists the options --set changes, and --set reaches the skill", "[cli][skills]") {
+  const Run list = run("settings --task scoop");
+  REQUIRE(list.exit_code == 0);
+  CHECK_THAT(list.out, Catch::Contains("scoop.sweep") && Catch::Contains("0.05") && Catch::Contains("grains.radius"));
+  CHECK_THAT(list.out, !Catch::Contains("cut.pull_length"));
+  SECTION("refused before anything runs") {
+    for (const auto& [args, message] : std::vector<std::pair<std::string, std::string>>{
+             {"--set no.such=1", "no setting 'no.such'"},
+             {"--set scoop.sweep=abc", "'abc' is not a number"},
+             {"--set grains.count=2.5", "takes a whole number"},
+             {"--set scoop.sweep=-1", "outside"},
+             {"--set scoop.sweep", "NAME=VALUE"}}) {
+      const Run r = run("run --task scoop " + args);
+      INFO(args << "\n" << r.out);
+      CHECK(r.exit_code == 1);
+      CHECK_THAT(r.out, Catch::Contains(message));
+    }
+  }
+  SECTION("a setting changes the episode and is recorded with its result") {
+    // the scoop refuses the bundled bowl once it must go 0.5 m into the material
+    const Run r = run("run --task scoop --set scoop.min_depth=0.5 --json");
+    INFO(r.out);
+    CHECK(r.exit_code == 3);
+    const auto j = nlohmann::json::parse(r.out.substr(r.out.find('{')));
+    CHECK(j["settings"]["scoop.min_depth"].get<double>() == 0.5);
+    CHECK_THAT(j["reason"].get<std::string>(), Catch::Contains("too shallow") && Catch::Contains("0.5"));
   }
 }
 

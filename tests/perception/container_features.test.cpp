@@ -115,3 +115,36 @@ TEST_CASE("containers: clouds that hold nothing are refused with a reason", "[pe
                                   Vector3d(std::numeric_limits<double>::quiet_NaN(), 0, 0)),
                     Contains("finite"));
 }
+
+TEST_CASE("containers: the contents' level is the surface seen through the aperture", "[perception][container][contents]") {
+  // A flat layer of contents `fill` above the bundled bowl's inner bottom (inner wall: radius
+  // 0.05 at the bottom to 0.08 at the rim, 0.06 up), seen from where the robot's head sees it.
+  const auto c = tooluse::kitchen_container("bowl");
+  const tooluse::TriangleMesh bowl = c.object.mesh();
+  const Vector3d eye = c.truth.rim_centre + Vector3d(-0.55, 0.2, 0.75);
+  const auto view = tooluse::look_at(eye, c.truth.rim_centre);
+  const p::ContainerModel empty = p::perceive_container(tooluse::scan_mesh(bowl, view, tooluse::DepthCamera{}, 1).points).model;
+  const double bottom = c.truth.rim_centre.z() - c.truth.depth;
+  for (double fill : {0.0, 0.015, 0.03, 0.045}) {
+    INFO("fill " << fill);
+    tooluse::TriangleMesh seen = bowl;
+    if (fill > 0) {
+      const double r = 0.05 + 0.03 * fill / 0.06 - 0.002;
+      seen = tooluse::merged(bowl, tooluse::make_revolved({{0, bottom + fill}, {r, bottom + fill}}, 48));
+    }
+    const auto level = p::contents_depth(empty, tooluse::scan_mesh(seen, view, tooluse::DepthCamera{}, 2).points);
+    REQUIRE(level.has_value());
+    CHECK(std::abs(*level - (c.truth.depth - fill)) < 0.004);
+  }
+  // heaped above the rim: negative
+  const auto heap = tooluse::merged(bowl, tooluse::make_revolved({{0, c.truth.rim_centre.z() + 0.01}, {0.07, c.truth.rim_centre.z() + 0.01}}, 48));
+  const auto above = p::contents_depth(empty, tooluse::scan_mesh(heap, view, tooluse::DepthCamera{}, 3).points);
+  REQUIRE(above.has_value());
+  CHECK(std::abs(*above + 0.01) < 0.004);
+  // nothing seen through the aperture, and bad input
+  const tooluse::Points3 beside = empty.points.colwise() + Vector3d(1.0, 0, 0);
+  CHECK_FALSE(p::contents_depth(empty, beside).has_value());
+  tooluse::Points3 bad = empty.points;
+  bad(0, 0) = std::numeric_limits<double>::quiet_NaN();
+  CHECK_THROWS_WITH(p::contents_depth(empty, bad), Catch::Contains("non-finite"));
+}

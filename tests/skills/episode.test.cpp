@@ -6,6 +6,7 @@
 #include "tooluse/skills/episode.hpp"
 #undef CHECK
 #include <catch2/catch.hpp>
+#include <optional>
 
 using namespace tooluse;
 
@@ -164,6 +165,16 @@ TEST_CASE("a tool with no part for the task, or a container too shallow, is refu
     CHECK_FALSE(r.success);
     CHECK(r.reason.find("too shallow") != std::string::npos);
   }
+  SECTION("a rim beyond the arm's reach is refused before the material is touched") {
+    // a vessel 45 cm tall: its rim stands 1.2 m above the floor, beyond a PR2 holding a spatula
+    skills::EpisodeObject tall{"tall_vase", make_vessel({{0, 0}, {0.06, 0}, {0.06, 0.45}}, 0.004, 48), std::nullopt};
+    const auto r = skills::run_episode(Task::scrape, skills::kitchen_tool_object("spatula_flat"), tall);
+    INFO(r.reason);
+    CHECK_FALSE(r.success);
+    CHECK(r.reason.find("out of the arm's reach") != std::string::npos);
+    CHECK(r.trajectory.empty());
+    CHECK(r.phases.empty());
+  }
   SECTION("a scoop needs a container") {
     const auto r = skills::run_episode(Task::scoop, skills::kitchen_tool_object("ladle"), std::nullopt);
     CHECK(r.reason.find("needs a container") != std::string::npos);
@@ -217,4 +228,15 @@ TEST_CASE("a shallow bowl is turned and lifted no further from level than its de
         CHECK(pitch_down(g) == Approx(-p.scoop_pitch).margin(1e-9));
     }
   }
+  // contents seen: the bowl goes `immersion` below their surface, never deeper than the bottom allows
+  scene.bowl_depth = 0;
+  const double bottom_limited = scene.depth - p.bottom_clearance - 0.5 * scene.head_depth;
+  auto insert_depth = [&](std::optional<double> contents) {
+    scene.contents_depth = contents;
+    return scene.rim.centre.z() - skills::make_scoop<8>(chain, held, scene, p).goals[1].target.z();
+  };
+  CHECK(insert_depth(std::nullopt) == Approx(bottom_limited).margin(1e-12));
+  CHECK(insert_depth(0.01) == Approx(0.01 + p.immersion).margin(1e-12));
+  CHECK(insert_depth(-0.02) == Approx(p.immersion).margin(1e-12));  // heaped above the rim: from the rim
+  CHECK(insert_depth(0.07) == Approx(bottom_limited).margin(1e-12));
 }

@@ -23,7 +23,8 @@ inline nlohmann::json to_json(const skills::EpisodeResult& r) {
   j["phases"] = nlohmann::json::array();
   for (const auto& p : r.phases)
     j["phases"].push_back({{"name", p.name}, {"start", p.start_time}, {"end", p.end_time}, {"reason", p.reason},
-                           {"reached", p.reached}, {"final_distance", p.final_distance}, {"ticks", p.ticks}});
+                           {"reached", p.reached}, {"final_distance", p.final_distance}, {"ticks", p.ticks},
+                           {"arm_contact_s", p.arm_contact_seconds}});
   j["goals"] = nlohmann::json::array();
   for (const auto& g : r.goals) j["goals"].push_back({{"phase", g.phase}, {"target", {g.target.x(), g.target.y(), g.target.z()}}});
   j["sim_time_s"] = r.sim_time_s;

@@ -307,6 +307,30 @@ inline ContainerModel build_container_model(const Points3& points, double voxel_
   return m;
 }
 
+/// How far below the rim the contents' surface lies, from a cloud taken with the contents in
+/// (the container's model and the cloud in one frame): the median height of the points seen
+/// through the middle of the aperture (within `inner_fraction` of the rim's smaller semi-axis),
+/// where only the contents or the bottom can be, never the wall. The bottom's depth when the
+/// container is empty; negative when the contents are heaped above the rim; nullopt when fewer
+/// than `min_points` are seen there (a mouth too narrow for the camera's angle).
+inline std::optional<double> contents_depth(const ContainerModel& container, const Points3& cloud, double inner_fraction = 0.6,
+                                            int min_points = 10) {
+  if (!cloud.allFinite()) throw Error("contents_depth: the cloud has a non-finite point");
+  if (!(inner_fraction > 0 && inner_fraction <= 1)) throw Error("contents_depth: inner_fraction must be in (0, 1]");
+  const Rim& r = container.rim;
+  const Vector3 up = r.normal.normalized();
+  const double reach = inner_fraction * std::min(r.a, r.b);
+  std::vector<double> heights;
+  for (Eigen::Index i = 0; i < cloud.cols(); ++i) {
+    const Vector3 d = cloud.col(i) - r.centre;
+    const double h = up.dot(d);
+    // above the rim only as high as a heap could stand: the arm or a tool over the opening is not contents
+    if ((d - h * up).norm() < reach && h > -(container.depth + 3 * container.voxel_size) && h < r.radius()) heights.push_back(h);
+  }
+  if (static_cast<int>(heights.size()) < min_points) return std::nullopt;
+  return -detail::percentile_of(std::move(heights), 0.5);
+}
+
 /// The rim point nearest `query` (measured in the rim's plane; any point works, inside or out).
 inline Vector3 edge_point(const ContainerModel& container, const Vector3& query) {
   if (!query.allFinite()) throw Error("edge_point query must be finite");

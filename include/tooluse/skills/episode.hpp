@@ -10,6 +10,7 @@
 #include <map>
 #include <set>
 #include <optional>
+#include <variant>
 
 #include "tooluse/geometry/kitchen.hpp"
 #include "tooluse/geometry/scanner.hpp"
@@ -84,6 +85,10 @@ struct EpisodeOptions {
   /// tracks them with velocity commands, feed-forward plus `replay_gain` times the position error.
   std::optional<JointTrajectory> replay;
   double replay_gain = 10.0;  ///< 1/s
+  /// Before it runs, the skill is rehearsed kinematically (a perfect arm, nothing in its way):
+  /// a phase that fails there, or ends farther than this from its goal, refuses the episode as
+  /// out of reach. 0 turns the rehearsal off.
+  double reach_margin = 0.05;  ///< m
 };
 
 struct PhaseReport {
@@ -93,6 +98,7 @@ struct PhaseReport {
   bool reached = false;
   double final_distance = 0;
   int ticks = 0;
+  double arm_contact_seconds = 0;  ///< how long the arm (not the tool) touched the container or the table
 };
 
 /// The scene at the end of a phase, for pictures: where the tool, the arm and the material were.
@@ -255,6 +261,59 @@ inline std::string metres(double v) {
   std::snprintf(b, sizeof b, "%.3f m", v);
   return b;
 }
+
+/// A phase a perfect arm cannot complete, and why.
+struct Unreachable {
+  std::string phase;
+  std::string reason;
+};
+
+/// The skill rehearsed on a perfect velocity-controlled arm with nothing to collide with, from
+/// q: the first phase that fails there, or ends more than `margin` from its goal, or nothing.
+/// What fails here is out of the arm's reach whatever the material does.
+template <class Skill>
+std::optional<Unreachable> out_of_reach(Skill skill, Eigen::Matrix<double, kArmDof, 1> q, double seconds, double margin) {
+  control::PhaseInput<kArmDof> in;
+  control::PhaseOutput<kArmDof> out;
+  in.q = q;
+  in.q_dot_measured.setZero();
+  in.contact = false;
+  for (in.time = 0; in.time < seconds && skill.sequence.status() == control::RunnerStatus::running; in.time += 0.01) {
+    skill.sequence.update(in, out);
+    if (!out.command.allFinite()) out.command.setZero();
+    in.q_dot_measured = out.command;
+    in.q += 0.01 * out.command;
+  }
+  for (const auto& e : skill.sequence.log()) {
+    if (e.ticks == 0) break;
+    const std::string d = metres(e.final_goal_distance), lead = "phase '" + e.name + "' is out of the arm's reach: rehearsed on a perfect arm with nothing in its way it ";
+    if (e.end == control::PhaseEnd::running || !control::reached_goal(e.end))
+      return Unreachable{e.name, lead + "ended " + (e.end == control::PhaseEnd::running ? std::string("unfinished") : std::string(control::to_string(e.end))) +
+                                     ", " + d + " from its goal"};
+    if (e.final_goal_distance > margin) return Unreachable{e.name, lead + "got no nearer than " + d + " to its goal"};
+  }
+  return std::nullopt;
+}
+
+/// Spheres of one radius at the given centres, as one mesh (for the scanner: 48 triangles each).
+inline TriangleMesh spheres_mesh(const std::vector<Vector3d>& centres, double radius) {
+  std::vector<Eigen::Vector2d> profile;
+  for (int k = 0; k <= 4; ++k) {
+    const double a = std::numbers::pi * (k / 4.0 - 0.5);
+    profile.emplace_back(k == 0 || k == 4 ? 0.0 : radius * std::cos(a), radius * std::sin(a));
+  }
+  const TriangleMesh one = make_revolved(profile, 8);
+  TriangleMesh all;
+  const Eigen::Index nv = one.vertices.cols(), nf = one.faces.cols(), n = static_cast<Eigen::Index>(centres.size());
+  all.vertices.resize(3, nv * n);
+  all.faces.resize(3, nf * n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    all.vertices.middleCols(i * nv, nv) = one.vertices.colwise() + centres[static_cast<std::size_t>(i)];
+    all.faces.middleCols(i * nf, nf) = one.faces.array() + static_cast<int>(i * nv);
+  }
+  return all;
+}
+
 }  // namespace detail
 
 /// The bundled procedural objects as episode inputs.
@@ -337,6 +396,10 @@ inline EpisodeResult run_episode(Task task, const EpisodeObject& tool_object, co
     Eigen::Isometry3d world_T_container = Eigen::Isometry3d::Identity();
     btRigidBody* container_body = nullptr;
     double container_top = 0, container_radius = 0, container_bottom = 0;
+    TriangleMesh container_in_world;
+    // the head camera: above and behind the table's front edge, looking down at the container
+    const Vector3d eye(0.05, 0.0, 1.45);
+    const std::vector<Eigen::Isometry3d> head_views{look_at(eye, place), look_at(eye + Vector3d(0, -0.25, 0), place)};
     std::optional<perception::ContainerModel> seen_container;
     if (task != Task::cut) {
       if (!container_object) return finish(std::string(to_string(task)) + " needs a container");
@@ -355,15 +418,10 @@ inline EpisodeResult run_episode(Task task, const EpisodeObject& tool_object, co
       container_top = place.z() + (hi.z() - lo.z());
       container_bottom = place.z();
       container_radius = 0.5 * std::min(hi.x() - lo.x(), hi.y() - lo.y());
+      container_in_world = transformed(cmesh, Eigen::Affine3d(world_T_container.matrix()));
       Points3 cloud_world;
-      if (container_object->cloud) {
-        cloud_world = world_T_container * *container_object->cloud;
-      } else {
-        // the head camera: above and behind the table's front edge, looking down at the container
-        const TriangleMesh in_world = transformed(cmesh, Eigen::Affine3d(world_T_container.matrix()));
-        const Vector3d eye(0.05, 0.0, 1.45);
-        cloud_world = scan_mesh(in_world, {look_at(eye, place), look_at(eye + Vector3d(0, -0.25, 0), place)}, DepthCamera{}, options.seed + 1).points;
-      }
+      if (container_object->cloud) cloud_world = world_T_container * *container_object->cloud;
+      else cloud_world = scan_mesh(container_in_world, head_views, DepthCamera{}, options.seed + 1).points;
       auto container_seen = perception::perceive_container(cloud_world, options.perception);
       result.perception_ms += container_seen.time_ms;
       result.warnings.insert(result.warnings.end(), container_seen.warnings.begin(), container_seen.warnings.end());
@@ -432,6 +490,13 @@ inline EpisodeResult run_episode(Task task, const EpisodeObject& tool_object, co
       robot.command_velocities(Eigen::VectorXd::Zero(kArmDof));
       world.step();
     }
+    // the contents' level, seen from the head once the grains have settled: the scoop goes into
+    // the material, wherever it lies, not to a bottom under a full container
+    std::optional<double> contents_depth;
+    if (grains) {
+      const TriangleMesh seen = merged(container_in_world, detail::spheres_mesh(grains->positions(), options.grains.radius));
+      contents_depth = perception::contents_depth(*seen_container, scan_mesh(seen, head_views, DepthCamera{}, options.seed + 2).points);
+    }
     const Vector3d cut_normal = Vector3d::UnitZ().cross(cut_direction).normalized();
     const std::vector<int> joints_to_cut = block ? block->joints_across(cut_centre, cut_normal) : std::vector<int>{};
 
@@ -443,6 +508,10 @@ inline EpisodeResult run_episode(Task task, const EpisodeObject& tool_object, co
       std::vector<const btCollisionObject*> target_colliders;
       if (skill.contact_with == "table") target_colliders.push_back(world.table());
       else if (container_body) target_colliders.push_back(container_body);
+      const std::vector<const btCollisionObject*> arm_colliders = robot.colliders();
+      std::vector<const btCollisionObject*> obstacles{world.table()};
+      if (container_body) obstacles.push_back(container_body);
+      std::vector<double> arm_contact(static_cast<std::size_t>(std::max(1, static_cast<int>(skill.sequence.log().size()))), 0.0);
       control::PhaseInput<kArmDof> in;
       control::PhaseOutput<kArmDof> out;
       sim::Recorder recorder(options.record_rate);
@@ -479,6 +548,7 @@ inline EpisodeResult run_episode(Task task, const EpisodeObject& tool_object, co
           out.goal_distance = (q_ref - in.q).norm();
         } else {
           const int phase_before = skill.sequence.current_phase();
+          if (world.touching(arm_colliders, obstacles, 0.002)) arm_contact[static_cast<std::size_t>(phase_before)] += period;
           skill.sequence.update(in, out);
           if (skill.sequence.current_phase() != phase_before || skill.sequence.status() != control::RunnerStatus::running)
             snapshot(skill.sequence.log()[static_cast<std::size_t>(phase_before)].name, in.time);
@@ -504,15 +574,37 @@ inline EpisodeResult run_episode(Task task, const EpisodeObject& tool_object, co
       result.trajectory = recorder.frames();
       result.sim_time_s = world.time() - start;
       snapshot("settled", result.sim_time_s);
-      for (const auto& e : skill.sequence.log()) {
+      for (std::size_t k = 0; k < skill.sequence.log().size(); ++k) {
+        const auto& e = skill.sequence.log()[k];
         if (e.ticks == 0) continue;
         result.phases.push_back({e.name, e.start_time, e.end_time, e.end == control::PhaseEnd::running ? "not finished" : control::to_string(e.end),
-                                 control::reached_goal(e.end), e.final_goal_distance, e.ticks});
+                                 control::reached_goal(e.end), e.final_goal_distance, e.ticks, arm_contact[k]});
       }
       return status;
     };
 
     control::RunnerStatus status = control::RunnerStatus::running;
+    // A goal the arm cannot reach is said before the material is touched, not found by a
+    // timeout. Only the approach above the target is a free choice: it comes down to a half and
+    // a quarter of its height before the skill is refused (a tall pitcher's rim is reachable,
+    // 20 cm over it is not).
+    auto reachable = [&](auto parameters, auto build) -> std::variant<decltype(parameters), std::string> {
+      if (options.replay || !(options.reach_margin > 0)) return parameters;
+      const double height = parameters.above_height;
+      std::optional<detail::Unreachable> why;
+      for (const double fraction : {1.0, 0.5, 0.25}) {
+        parameters.above_height = fraction * height;
+        why = detail::out_of_reach(build(parameters), robot.positions(), options.max_sim_seconds, options.reach_margin);
+        if (!why) {
+          if (fraction < 1)
+            result.warnings.push_back("the approach goes " + detail::metres(parameters.above_height) + " above the target, not " +
+                                      detail::metres(height) + ": higher is out of the arm's reach");
+          return parameters;
+        }
+        if (why->phase != "above") break;
+      }
+      return why->reason;
+    };
     result.position_tolerance = task == Task::scrape  ? options.scrape.tolerances.position
                                 : task == Task::scoop ? options.scoop.tolerances.position
                                                       : options.cut.tolerances.position;
@@ -523,18 +615,26 @@ inline EpisodeResult run_episode(Task task, const EpisodeObject& tool_object, co
       scene.rim.normal = base_T_world.linear() * scene.rim.normal;
       scene.rim.major_direction = base_T_world.linear() * scene.rim.major_direction;
       scene.head_width = action_part.extent(1);
-      status = run(make_scrape<kArmDof>(chain, held, scene, base_T_hand * held.features.heel.value, options.scrape));
+      auto build = [&](const ScrapeParameters& p) { return make_scrape<kArmDof>(chain, held, scene, base_T_hand * held.features.heel.value, p); };
+      const auto parameters = reachable(options.scrape, build);
+      if (const auto* why = std::get_if<std::string>(&parameters)) return finish(*why);
+      status = run(build(std::get<ScrapeParameters>(parameters)));
     } else if (task == Task::scoop) {
       ScoopScene scene;
       scene.rim = seen_container->rim;
       scene.rim.centre = base_T_world * scene.rim.centre;
       scene.rim.normal = base_T_world.linear() * scene.rim.normal;
       scene.rim.major_direction = base_T_world.linear() * scene.rim.major_direction;
-      scene.depth = seen_container->depth;
+      // a mouth that hides the bottom gives only a lower bound; contents seen deeper raise it
+      scene.depth = std::max(seen_container->depth, contents_depth.value_or(0.0));
+      scene.contents_depth = contents_depth;
       scene.head_depth = action_part.extent(2);
       scene.bowl_depth = action_part.cavity.max_depth;
       scene.far_direction = horizontal(scene.rim.centre - Vector3d(0, -0.19, 0));
-      status = run(make_scoop<kArmDof>(chain, held, scene, options.scoop));
+      auto build = [&](const ScoopParameters& p) { return make_scoop<kArmDof>(chain, held, scene, p); };
+      const auto parameters = reachable(options.scoop, build);
+      if (const auto* why = std::get_if<std::string>(&parameters)) return finish(*why);
+      status = run(build(std::get<ScoopParameters>(parameters)));
     } else {
       CutScene scene;
       scene.target = base_T_world * cut_centre;
@@ -542,7 +642,10 @@ inline EpisodeResult run_episode(Task task, const EpisodeObject& tool_object, co
       scene.direction = cut_direction;
       scene.height = 2 * options.block.radius * options.block.nz;
       scene.blade_depth = action_part.extent(1);
-      status = run(make_cut<kArmDof>(chain, held, scene, options.cut));
+      auto build = [&](const CutParameters& p) { return make_cut<kArmDof>(chain, held, scene, p); };
+      const auto parameters = reachable(options.cut, build);
+      if (const auto* why = std::get_if<std::string>(&parameters)) return finish(*why);
+      status = run(build(std::get<CutParameters>(parameters)));
     }
 
     // -- the verdict -----------------------------------------------------------------------------
@@ -563,7 +666,15 @@ inline EpisodeResult run_episode(Task task, const EpisodeObject& tool_object, co
     if (status != control::RunnerStatus::finished) {
       std::string why = "the skill did not finish";
       for (const auto& p : result.phases)
-        if (!p.reached) why = "phase '" + p.name + "' ended: " + p.reason;
+        if (!p.reached) {
+          why = "phase '" + p.name + "' ended: " + p.reason + ", " + detail::metres(p.final_distance) + " from its goal";
+          if (p.arm_contact_seconds > 0) {
+            char t[96];
+            std::snprintf(t, sizeof t, ", the arm against the %s for %.1f s of it", task == Task::cut ? "table" : "container or the table",
+                          p.arm_contact_seconds);
+            why += t;
+          }
+        }
       return finish(why);
     }
     char line[160];

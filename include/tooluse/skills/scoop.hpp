@@ -7,12 +7,14 @@
 // and it goes down to the container's measured bottom (less a clearance and half the bowl's
 // depth) rather than 6.5 cm whatever the container; the bowl tilts tip-down when turned so that
 // the handle clears the near rim, but no further than a shallow bowl can tilt without spilling;
+// a container whose contents are seen is scooped from their surface down by `immersion`;
 // the turn ends where the bowl is stopped within a few centimetres of its goal (by the material
 // or the far wall); a container too shallow or too narrow for the tool's head is refused with the
 // numbers that decide it.
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <optional>
 
 #include "tooluse/perception/container.hpp"
 #include "tooluse/skills/skill.hpp"
@@ -29,13 +31,15 @@ struct ScoopParameters {
   double scoop_pitch = -20.0 * std::numbers::pi / 180;  ///< tip below horizontal when turned: the handle clears the rim
   double lift_pitch = -20.0 * std::numbers::pi / 180;   ///< tip below horizontal while lifting out
   double min_depth = 0.02;         ///< m of insertion below which scooping is refused
+  double immersion = 0.03;         ///< m the bowl's centre goes below the contents' surface, when it is seen
   GoalTolerances tolerances{.position = 0.005};
   control::StopConditions above{.twist_threshold = 0.02, .activation_distance = 0.15, .on_contact = true, .timeout_seconds = 30.0};
   // the published 0.03 ends a unit-gain approach 3 cm short, above a shallow material
   control::StopConditions insert{.twist_threshold = 0.005, .activation_distance = 0.20, .timeout_seconds = 20.0};
-  // the published 1 cm activation timed out a spoon stopped 2.3 cm short of the goal, its bowl
-  // already level under 11 grains
-  control::StopConditions scoop{.twist_threshold = 0.01, .activation_distance = 0.03, .timeout_seconds = 20.0};
+  // the turn ends where the material stops it, anywhere along the sweep: the published 1 cm
+  // activation (and 3 cm after it) timed out the bundled spoon held 4-6 cm short by the grains
+  // in the bowls, its bowl already under them; ending there, it lifts 6
+  control::StopConditions scoop{.twist_threshold = 0.01, .activation_distance = 0.08, .timeout_seconds = 20.0};
   control::StopConditions lift_stop{.twist_threshold = 0.02, .activation_distance = 0.15, .timeout_seconds = 20.0};
 };
 
@@ -45,6 +49,9 @@ struct ScoopScene {
   Vector3d far_direction = Vector3d::UnitX();  ///< horizontal, from the robot across the container
   double head_depth = 0;               ///< the tool head's depth along its opening: raised by it when turned
   double bowl_depth = 0;               ///< the hollow's depth (0: unknown, the pitches as given)
+  /// How far below the rim the contents' surface lies (perception::contents_depth; negative:
+  /// heaped above the rim); unknown: the bowl goes to the bottom.
+  std::optional<double> contents_depth;
 };
 
 /// The most the opening of a bowl `bowl_depth` deep and `head_length` long may tilt while it
@@ -66,6 +73,8 @@ auto make_scoop(const kinematics::Chain& chain, const ToolInHand& tool, const Sc
     throw Error("scoop: the container is too shallow (" + std::to_string(scene.depth) + " m deep; the tool's head needs " +
                 std::to_string(p.min_depth + p.bottom_clearance + 0.5 * scene.head_depth) + " m: " + std::to_string(p.min_depth) +
                 " in the material, " + std::to_string(p.bottom_clearance) + " above the bottom, half its own depth)");
+  // into the material, not through it: a full container is scooped from its top
+  const double insertion = scene.contents_depth ? std::min(depth, std::max(*scene.contents_depth, 0.0) + p.immersion) : depth;
   const double head = head_length(f);
   const double aperture = 2 * std::min(scene.rim.a, scene.rim.b);
   if (!(aperture > std::cos(p.insert_pitch) * head + p.sweep))
@@ -79,7 +88,7 @@ auto make_scoop(const kinematics::Chain& chain, const ToolInHand& tool, const Sc
   const Matrix3d scoop_R = rotation_from_x_z(std::cos(scoop_pitch) * u + std::sin(scoop_pitch) * up, up);
   const Matrix3d lift_R = rotation_from_x_z(std::cos(lift_pitch) * u + std::sin(lift_pitch) * up, up);
   // the bowl starts on the near side so that the sweep ends short of the far wall
-  const Vector3d in = scene.rim.centre - depth * up - 0.5 * p.sweep * u;
+  const Vector3d in = scene.rim.centre - insertion * up - 0.5 * p.sweep * u;
   std::vector<Goal> goals{{"above", scene.rim.centre + p.above_height * up - 0.5 * p.sweep * u, insert_R},
                           {"insert", in, insert_R},
                           {"scoop", in + p.sweep * u + 0.5 * scene.head_depth * up, scoop_R},

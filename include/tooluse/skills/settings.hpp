@@ -1,0 +1,158 @@
+#pragma once
+// Episode options by name ("scoop.sweep", "grains.count"), so that a skill's parameters can be
+// changed from a command line or a configuration file without rebuilding: a sweep over a
+// parameter, or one tool's adjustment, is then data.
+#include <cmath>
+#include <functional>
+#include <string>
+#include <string_view>
+#include <type_traits>
+#include <vector>
+
+#include "tooluse/core/error.hpp"
+#include "tooluse/skills/episode.hpp"
+
+namespace tooluse::skills {
+
+/// One named option: how to read and write it, what it is.
+struct EpisodeSetting {
+  std::string name;
+  std::string unit;         ///< "m", "rad", "s", "m/s", "count", "0/1", ...
+  std::string description;
+  std::function<double(const EpisodeOptions&)> get;
+  std::function<void(EpisodeOptions&, double)> set;  ///< the value is checked before this is called
+  bool integral = false;
+  double min_value = -HUGE_VAL, max_value = HUGE_VAL;
+};
+
+namespace detail {
+
+template <class Field>
+EpisodeSetting setting(std::string name, std::string unit, std::string description, Field field, double lo = -HUGE_VAL,
+                       double hi = HUGE_VAL) {
+  EpisodeSetting s{std::move(name), std::move(unit), std::move(description), nullptr, nullptr, false, lo, hi};
+  using T = std::remove_reference_t<decltype(field(std::declval<EpisodeOptions&>()))>;
+  s.integral = std::is_integral_v<T>;
+  if constexpr (std::is_same_v<T, bool>) s.min_value = 0, s.max_value = 1;
+  s.get = [field](const EpisodeOptions& o) { return static_cast<double>(field(const_cast<EpisodeOptions&>(o))); };
+  s.set = [field](EpisodeOptions& o, double v) {
+    if constexpr (std::is_same_v<T, bool>) field(o) = v != 0;
+    else field(o) = static_cast<T>(v);
+  };
+  return s;
+}
+
+template <class StopOf>
+void add_stop_settings(std::vector<EpisodeSetting>& out, const std::string& prefix, StopOf stop) {
+  out.push_back(setting(prefix + ".twist_threshold", "m/s, rad/s", "the phase ends when every twist component stays below this",
+                        [stop](EpisodeOptions& o) -> double& { return stop(o).twist_threshold; }, 0.0));
+  out.push_back(setting(prefix + ".activation_distance", "m", "the stillness stop counts only this close to the goal",
+                        [stop](EpisodeOptions& o) -> double& { return stop(o).activation_distance; }, 0.0));
+  out.push_back(setting(prefix + ".on_contact", "0/1", "the phase also ends on contact",
+                        [stop](EpisodeOptions& o) -> bool& { return stop(o).on_contact; }));
+  out.push_back(setting(prefix + ".timeout", "s", "the phase fails after this long",
+                        [stop](EpisodeOptions& o) -> double& { return stop(o).timeout_seconds; }, 0.0));
+}
+
+template <class TolOf>
+void add_tolerance_settings(std::vector<EpisodeSetting>& out, const std::string& prefix, TolOf tol) {
+  out.push_back(setting(prefix + ".position_tolerance", "m", "the dead band around every position goal",
+                        [tol](EpisodeOptions& o) -> double& { return tol(o).position; }, 0.0));
+}
+
+}  // namespace detail
+
+/// Every option `set_episode_option` knows, in a fixed order.
+inline const std::vector<EpisodeSetting>& episode_settings() {
+  static const std::vector<EpisodeSetting> all = [] {
+    using detail::setting;
+    std::vector<EpisodeSetting> s;
+    s.push_back(setting("episode.control_rate", "Hz", "controller ticks per second", [](EpisodeOptions& o) -> double& { return o.control_rate; }, 1.0, 10000.0));
+    s.push_back(setting("episode.max_sim_time", "s", "the whole skill at most", [](EpisodeOptions& o) -> double& { return o.max_sim_seconds; }, 0.0));
+    s.push_back(setting("episode.settle_time", "s", "stillness after the skill, before the verdict", [](EpisodeOptions& o) -> double& { return o.settle_seconds; }, 0.0));
+    s.push_back(setting("episode.record_rate", "Hz", "rows per second of the trajectory CSV", [](EpisodeOptions& o) -> double& { return o.record_rate; }, 1.0, 10000.0));
+    s.push_back(setting("episode.tool_collision_cell", "m", "grid cell splitting the tool's mesh into convex pieces", [](EpisodeOptions& o) -> double& { return o.tool_collision_cell; }, 0.002, 1.0));
+    s.push_back(setting("episode.container_triangle_budget", "count", "triangles of the container's collision mesh at most", [](EpisodeOptions& o) -> int& { return o.container_triangle_budget; }, 12, 1e7));
+
+    s.push_back(setting("episode.reach_margin", "m", "a rehearsed phase ending farther than this from its goal is out of reach (0: no rehearsal)", [](EpisodeOptions& o) -> double& { return o.reach_margin; }, 0.0, 10.0));
+
+    s.push_back(setting("scrape.above_height", "m", "above the edge point", [](EpisodeOptions& o) -> double& { return o.scrape.above_height; }, 0.0, 2.0));
+    s.push_back(setting("scrape.drag_length", "m", "the drag back over the rim at most", [](EpisodeOptions& o) -> double& { return o.scrape.drag_length; }, 0.0, 2.0));
+    s.push_back(setting("scrape.drag_beyond", "m", "how far past the rim the drag carries the action centre", [](EpisodeOptions& o) -> double& { return o.scrape.drag_beyond; }, 0.0, 2.0));
+    s.push_back(setting("scrape.tilt", "rad", "tip below heel, so the face meets the rim first", [](EpisodeOptions& o) -> double& { return o.scrape.tilt; }, -1.5, 1.5));
+    s.push_back(setting("scrape.flat_tilt", "rad", "the tilt when the tilted head would not fit the aperture", [](EpisodeOptions& o) -> double& { return o.scrape.flat_tilt; }, -1.5, 1.5));
+    detail::add_tolerance_settings(s, "scrape", [](EpisodeOptions& o) -> GoalTolerances& { return o.scrape.tolerances; });
+    detail::add_stop_settings(s, "scrape.stop", [](EpisodeOptions& o) -> control::StopConditions& { return o.scrape.stop; });
+
+    s.push_back(setting("scoop.above_height", "m", "above the aperture centre", [](EpisodeOptions& o) -> double& { return o.scoop.above_height; }, 0.0, 2.0));
+    s.push_back(setting("scoop.insert_depth", "m", "below the rim at most (the measured bottom decides first)", [](EpisodeOptions& o) -> double& { return o.scoop.insert_depth; }, 0.0, 2.0));
+    s.push_back(setting("scoop.bottom_clearance", "m", "kept between the tip and the measured bottom", [](EpisodeOptions& o) -> double& { return o.scoop.bottom_clearance; }, 0.0, 1.0));
+    s.push_back(setting("scoop.sweep", "m", "towards the far side while turning", [](EpisodeOptions& o) -> double& { return o.scoop.sweep; }, 0.0, 1.0));
+    s.push_back(setting("scoop.lift_offset.far", "m", "the lift's goal from the rim centre, towards the far side", [](EpisodeOptions& o) -> double& { return o.scoop.lift.x(); }, -1.0, 1.0));
+    s.push_back(setting("scoop.lift_offset.side", "m", "the lift's goal from the rim centre, sideways", [](EpisodeOptions& o) -> double& { return o.scoop.lift.y(); }, -1.0, 1.0));
+    s.push_back(setting("scoop.lift_offset.up", "m", "the lift's goal from the rim centre, up", [](EpisodeOptions& o) -> double& { return o.scoop.lift.z(); }, 0.0, 2.0));
+    s.push_back(setting("scoop.insert_pitch", "rad", "tip below horizontal going in", [](EpisodeOptions& o) -> double& { return o.scoop.insert_pitch; }, -1.6, 1.6));
+    s.push_back(setting("scoop.scoop_pitch", "rad", "tip below horizontal when turned (negative: tip down)", [](EpisodeOptions& o) -> double& { return o.scoop.scoop_pitch; }, -1.6, 1.6));
+    s.push_back(setting("scoop.lift_pitch", "rad", "tip below horizontal while lifting out", [](EpisodeOptions& o) -> double& { return o.scoop.lift_pitch; }, -1.6, 1.6));
+    s.push_back(setting("scoop.immersion", "m", "how far below the contents' surface the bowl's centre goes", [](EpisodeOptions& o) -> double& { return o.scoop.immersion; }, 0.0, 1.0));
+    s.push_back(setting("scoop.min_depth", "m", "insertion below which scooping is refused", [](EpisodeOptions& o) -> double& { return o.scoop.min_depth; }, 0.0, 1.0));
+    detail::add_tolerance_settings(s, "scoop", [](EpisodeOptions& o) -> GoalTolerances& { return o.scoop.tolerances; });
+    detail::add_stop_settings(s, "scoop.above", [](EpisodeOptions& o) -> control::StopConditions& { return o.scoop.above; });
+    detail::add_stop_settings(s, "scoop.insert", [](EpisodeOptions& o) -> control::StopConditions& { return o.scoop.insert; });
+    detail::add_stop_settings(s, "scoop.scoop", [](EpisodeOptions& o) -> control::StopConditions& { return o.scoop.scoop; });
+    detail::add_stop_settings(s, "scoop.lift", [](EpisodeOptions& o) -> control::StopConditions& { return o.scoop.lift_stop; });
+    s.push_back(setting("grains.count", "count", "grains settled in the container", [](EpisodeOptions& o) -> int& { return o.grains.count; }, 1, 100000));
+    s.push_back(setting("grains.radius", "m", "of each grain", [](EpisodeOptions& o) -> double& { return o.grains.radius; }, 0.001, 0.1));
+    s.push_back(setting("grains.mass", "kg", "of each grain", [](EpisodeOptions& o) -> double& { return o.grains.mass; }, 1e-6, 10.0));
+    s.push_back(setting("grains.friction", "", "of each grain", [](EpisodeOptions& o) -> double& { return o.grains.friction; }, 0.0, 10.0));
+    s.push_back(setting("grains.min_held", "count", "grains above the rim after the lift for a success", [](EpisodeOptions& o) -> int& { return o.min_grains_held; }, 1, 100000));
+
+    s.push_back(setting("cut.above_height", "m", "above the material", [](EpisodeOptions& o) -> double& { return o.cut.above_height; }, 0.0, 2.0));
+    s.push_back(setting("cut.press", "m", "below the table top the cut aims at", [](EpisodeOptions& o) -> double& { return o.cut.press; }, 0.0, 0.2));
+    s.push_back(setting("cut.pull_length", "m", "back along the blade", [](EpisodeOptions& o) -> double& { return o.cut.pull_length; }, 0.0, 2.0));
+    s.push_back(setting("cut.overhang", "m", "the full-depth edge beyond the material's far end", [](EpisodeOptions& o) -> double& { return o.cut.overhang; }, -0.5, 0.5));
+    s.push_back(setting("cut.full_edge_fraction", "", "how far towards the tip the edge keeps its full depth", [](EpisodeOptions& o) -> double& { return o.cut.full_edge_fraction; }, 0.0, 1.0));
+    s.push_back(setting("cut.handle_clearance", "m", "between the material's top and a pitched blade's back end", [](EpisodeOptions& o) -> double& { return o.cut.handle_clearance; }, 0.0, 0.5));
+    detail::add_tolerance_settings(s, "cut", [](EpisodeOptions& o) -> GoalTolerances& { return o.cut.tolerances; });
+    detail::add_stop_settings(s, "cut.above", [](EpisodeOptions& o) -> control::StopConditions& { return o.cut.above; });
+    detail::add_stop_settings(s, "cut.cut", [](EpisodeOptions& o) -> control::StopConditions& { return o.cut.cut; });
+    detail::add_stop_settings(s, "cut.pull", [](EpisodeOptions& o) -> control::StopConditions& { return o.cut.pull; });
+    s.push_back(setting("block.friction", "", "of the block's spheres", [](EpisodeOptions& o) -> double& { return o.block.friction; }, 0.0, 10.0));
+    return s;
+  }();
+  return all;
+}
+
+/// Sets one option by name; an unknown name, a value that is not a finite number, not a whole
+/// number where one is needed, or out of the option's range is refused naming the option.
+inline void set_episode_option(EpisodeOptions& options, std::string_view name, double value) {
+  for (const auto& s : episode_settings()) {
+    if (s.name != name) continue;
+    if (!std::isfinite(value)) throw Error("setting '" + s.name + "': the value is not a finite number");
+    if (s.integral && value != std::round(value)) throw Error("setting '" + s.name + "' takes a whole number, got " + std::to_string(value));
+    if (value < s.min_value || value > s.max_value)
+      throw Error("setting '" + s.name + "' = " + std::to_string(value) + " is outside [" + std::to_string(s.min_value) + ", " +
+                  std::to_string(s.max_value) + "]");
+    s.set(options, value);
+    return;
+  }
+  throw Error("no setting '" + std::string(name) + "' (tooluse settings lists them)");
+}
+
+/// "name=value" as given on a command line.
+inline void set_episode_option(EpisodeOptions& options, std::string_view assignment) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string_view::npos || eq == 0) throw Error("a setting is NAME=VALUE, got '" + std::string(assignment) + "'");
+  const std::string name(assignment.substr(0, eq)), text(assignment.substr(eq + 1));
+  std::size_t used = 0;
+  double value = 0;
+  try {
+    value = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size()) throw Error("setting '" + name + "': '" + text + "' is not a number");
+  set_episode_option(options, name, value);
+}
+
+}  // namespace tooluse::skills
