@@ -165,16 +165,6 @@ TEST_CASE("a tool with no part for the task, or a container too shallow, is refu
     CHECK_FALSE(r.success);
     CHECK(r.reason.find("too shallow") != std::string::npos);
   }
-  SECTION("a rim beyond the arm's reach is refused before the material is touched") {
-    // a vessel 45 cm tall: its rim stands 1.2 m above the floor, beyond a PR2 holding a spatula
-    skills::EpisodeObject tall{"tall_vase", make_vessel({{0, 0}, {0.06, 0}, {0.06, 0.45}}, 0.004, 48), std::nullopt};
-    const auto r = skills::run_episode(Task::scrape, skills::kitchen_tool_object("spatula_flat"), tall);
-    INFO(r.reason);
-    CHECK_FALSE(r.success);
-    CHECK(r.reason.find("out of the arm's reach") != std::string::npos);
-    CHECK(r.trajectory.empty());
-    CHECK(r.phases.empty());
-  }
   SECTION("a scoop needs a container") {
     const auto r = skills::run_episode(Task::scoop, skills::kitchen_tool_object("ladle"), std::nullopt);
     CHECK(r.reason.find("needs a container") != std::string::npos);
@@ -239,4 +229,32 @@ TEST_CASE("a shallow bowl is turned and lifted no further from level than its de
   CHECK(insert_depth(0.01) == Approx(0.01 + p.immersion).margin(1e-12));
   CHECK(insert_depth(-0.02) == Approx(p.immersion).margin(1e-12));  // heaped above the rim: from the rim
   CHECK(insert_depth(0.07) == Approx(bottom_limited).margin(1e-12));
+}
+
+TEST_CASE("a skill rehearsed on a perfect arm says which phase is out of reach", "[skills]") {
+  const auto robot = kinematics::parse_urdf(robots::pr2_urdf);
+  const auto chain = kinematics::Chain::build(robot, "base_link", "r_gripper_tool_frame");
+  const TriangleMesh mesh = skills::kitchen_tool_object("spatula_flat").mesh;
+  const Eigen::Vector3d c = 0.5 * (mesh.vertices.rowwise().minCoeff() + mesh.vertices.rowwise().maxCoeff());
+  const auto seen = perception::perceive_tool(scan_mesh(mesh, skills::detail::views_around(c, 0.5), DepthCamera{}, 0).points, Task::scrape);
+  REQUIRE(seen.features.usable);
+  skills::ToolInHand held;
+  held.features = seen.features;
+  held.link_T_tool = skills::gripper_T_tool_from_grasp(seen.features);
+  Eigen::Matrix<double, 8, 1> q;
+  q << 0.2, -0.5, 0.1, -1.4, -1.2, 0.0, -0.6, 0.0;  // the episode's start
+  auto rehearse = [&](const Eigen::Vector3d& rim_centre) {
+    skills::ScrapeScene scene;
+    scene.rim.centre = rim_centre;
+    scene.rim.a = scene.rim.b = 0.08;
+    return skills::detail::out_of_reach(skills::make_scrape<8>(chain, held, scene, Eigen::Vector3d(0.5, -0.2, 0.9)), q, 60.0, 0.05);
+  };
+  // a bowl on the table in front of the arm: every phase reached
+  const auto near = rehearse(Eigen::Vector3d(0.65, -0.2, 0.70));
+  CHECK_FALSE(near.has_value());
+  // the same bowl 1.6 m away: the first phase already out of reach, with the distance it got to
+  const auto far = rehearse(Eigen::Vector3d(1.6, -0.2, 0.70));
+  REQUIRE(far.has_value());
+  CHECK(far->phase == "above");
+  CHECK_THAT(far->reason, Catch::Contains("out of the arm's reach") && Catch::Contains("its goal"));
 }
