@@ -181,23 +181,32 @@ TEST_CASE("a tool with no part for the task, or a container too shallow, is refu
   }
 }
 
-TEST_CASE("a shallow bowl is turned and lifted no further from level than its depth allows", "[skills]") {
-  const auto robot = kinematics::parse_urdf(robots::pr2_urdf);
-  const auto chain = kinematics::Chain::build(robot, "base_link", "r_gripper_tool_frame");
-  const TriangleMesh mesh = skills::kitchen_tool_object("ladle").mesh;
+namespace {
+/// A bundled tool scanned from six views, perceived for the task and placed in the gripper at
+/// its perceived grasp, as the episode holds it.
+skills::ToolInHand scanned_in_hand(const std::string& name, Task task) {
+  const TriangleMesh mesh = skills::kitchen_tool_object(name).mesh;
   const Eigen::Vector3d c = 0.5 * (mesh.vertices.rowwise().minCoeff() + mesh.vertices.rowwise().maxCoeff());
-  const auto seen = perception::perceive_tool(scan_mesh(mesh, skills::detail::views_around(c, 0.5), DepthCamera{}, 0).points, Task::scoop);
+  const auto seen = perception::perceive_tool(scan_mesh(mesh, skills::detail::views_around(c, 0.5), DepthCamera{}, 0).points, task);
   REQUIRE(seen.features.usable);
   skills::ToolInHand held;
   held.features = seen.features;
   held.link_T_tool = skills::gripper_T_tool_from_grasp(seen.features);
+  return held;
+}
+}  // namespace
+
+TEST_CASE("a shallow bowl is turned and lifted no further from level than its depth allows", "[skills]") {
+  const auto robot = kinematics::parse_urdf(robots::pr2_urdf);
+  const auto chain = kinematics::Chain::build(robot, "base_link", "r_gripper_tool_frame");
+  const skills::ToolInHand held = scanned_in_hand("ladle", Task::scoop);
   skills::ScoopScene scene;
   scene.rim.centre = Eigen::Vector3d(0.6, -0.2, 0.75);
   scene.rim.a = scene.rim.b = 0.1;
   scene.depth = 0.08;
   scene.head_depth = 0.03;
   const skills::ScoopParameters p;
-  const double length = skills::head_length(seen.features);
+  const double length = skills::head_length(held.features);
   REQUIRE(length > 0.05);
   // the tool's axis below horizontal (tip down), and the opening's angle from vertical
   auto pitch_down = [](const skills::Goal& g) { return std::asin(-g.goal_R.col(0).z()); };
@@ -234,13 +243,7 @@ TEST_CASE("a shallow bowl is turned and lifted no further from level than its de
 TEST_CASE("a skill rehearsed on a perfect arm says which phase is out of reach", "[skills]") {
   const auto robot = kinematics::parse_urdf(robots::pr2_urdf);
   const auto chain = kinematics::Chain::build(robot, "base_link", "r_gripper_tool_frame");
-  const TriangleMesh mesh = skills::kitchen_tool_object("spatula_flat").mesh;
-  const Eigen::Vector3d c = 0.5 * (mesh.vertices.rowwise().minCoeff() + mesh.vertices.rowwise().maxCoeff());
-  const auto seen = perception::perceive_tool(scan_mesh(mesh, skills::detail::views_around(c, 0.5), DepthCamera{}, 0).points, Task::scrape);
-  REQUIRE(seen.features.usable);
-  skills::ToolInHand held;
-  held.features = seen.features;
-  held.link_T_tool = skills::gripper_T_tool_from_grasp(seen.features);
+  const skills::ToolInHand held = scanned_in_hand("spatula_flat", Task::scrape);
   Eigen::Matrix<double, 8, 1> q;
   q << 0.2, -0.5, 0.1, -1.4, -1.2, 0.0, -0.6, 0.0;  // the episode's start
   auto rehearse = [&](const Eigen::Vector3d& rim_centre) {
