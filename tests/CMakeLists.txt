@@ -22,7 +22,7 @@ function(tooluse_add_test)
 endfunction()
 
 tooluse_add_test(NAME test_core SOURCES core/math.test.cpp core/random.test.cpp geometry/pca.test.cpp
-                 geometry/mesh.test.cpp LINK tooluse::core Ceres::ceres)
+                 geometry/mesh.test.cpp geometry/pool.test.cpp LINK tooluse::core Ceres::ceres)
 tooluse_add_test(NAME test_superquadric_shapes SOURCES superquadric/shapes.test.cpp superquadric/sampling.test.cpp
                  superquadric/residuals.test.cpp LINK tooluse::fit)
 tooluse_add_test(NAME test_superquadric_fit SOURCES superquadric/fit.test.cpp LINK tooluse::fit)

@@ -1,6 +1,8 @@
 // Skills end to end on the bundled defaults: perception, the PR2 in Bullet, the material's own
 // success measure; and the refusals that must come with a reason instead of a run.
+#include <cmath>
 #include <limits>
+#include <numbers>
 
 #include "tooluse/io/episode_json.hpp"
 #include "tooluse/skills/episode.hpp"
@@ -139,7 +141,14 @@ TEST_CASE("scooping with the bundled ladle lifts grains out of the bowl", "[skil
   CHECK(r.metric.value >= r.metric.threshold);
   CHECK(r.success);
   REQUIRE(r.snapshots.size() == 5);  // one per phase, one settled
-  CHECK(r.snapshots.back().material.size() == static_cast<std::size_t>(skills::EpisodeOptions{}.grains.count));
+  // the bowl (radius 5 cm at the bottom, 8 cm at the rim, 6 cm deep) filled to the default
+  // fraction of its depth: a frustum's volume, poured loose (58 %), in 8 mm grains
+  const skills::EpisodeOptions o;
+  const double level = o.grains_fill * 0.06, r_level = 0.05 + 0.03 * level / 0.06;
+  const double volume = std::numbers::pi * level / 3 * (0.05 * 0.05 + 0.05 * r_level + r_level * r_level);
+  const double grains = 0.58 * volume / (4.0 / 3.0 * std::numbers::pi * std::pow(o.grains.radius, 3));
+  CHECK(r.grains_poured == Approx(grains).epsilon(0.08));
+  CHECK(r.snapshots.back().material.size() == static_cast<std::size_t>(r.grains_poured));
 }
 
 TEST_CASE("the same seed gives the same episode and the same JSON", "[skills][sim][determinism]") {
@@ -260,4 +269,38 @@ TEST_CASE("a skill rehearsed on a perfect arm says which phase is out of reach",
   REQUIRE(far.has_value());
   CHECK(far->phase == "above");
   CHECK_THAT(far->reason, Catch::Contains("out of the arm's reach") && Catch::Contains("its goal"));
+}
+
+TEST_CASE("a container out of reach brings the base closer, then is refused saying how far it came", "[skills][sim]") {
+  const auto tool = skills::kitchen_tool_object("spatula_flat");
+  const auto bowl = skills::kitchen_container_object("bowl");
+  skills::EpisodeOptions o;
+  o.container_offset = {0.40, -0.20, 0};  // at the table's far edge, 1.35 m ahead
+  o.max_base_advance = 0.10;
+  const auto r = skills::run_episode(Task::scrape, tool, bowl, o);
+  CHECK_FALSE(r.success);
+  CHECK(r.out_of_reach);
+  CHECK_THAT(r.reason, Catch::Contains("out of the arm's reach") && Catch::Contains("driven up to 0.100 m closer"));
+  CHECK(r.base_advance == Approx(0.10));
+  CHECK(r.trajectory.empty());  // refused before anything moved
+  o.max_base_advance = 0;
+  const auto stays = skills::run_episode(Task::scrape, tool, bowl, o);
+  CHECK(stays.out_of_reach);
+  CHECK(stays.base_advance == 0);
+  CHECK(stays.reason.find("driven") == std::string::npos);
+  // 1.23 m ahead: 13 cm beyond reach where the base stands; within it 10 cm closer, and the skill
+  // runs one step beyond that (at the edge of reach the arm meets the bowl before its goal)
+  o.container_offset = {0.28, -0.20, 0};
+  o.max_base_advance = 0.15;
+  const auto moved = skills::run_episode(Task::scrape, tool, bowl, o);
+  INFO(moved.reason);
+  CHECK(moved.success);
+  CHECK(moved.base_advance == Approx(0.15));
+  CHECK_FALSE(moved.out_of_reach);
+  REQUIRE_FALSE(moved.warnings.empty());
+  CHECK_THAT(moved.warnings.back(), Catch::Contains("the base drove 0.150 m closer") && Catch::Contains("out of the arm's reach"));
+  // off the table's edge: refused, not dropped
+  o.container_offset = {0.0, 0.78, 0};
+  const auto off = skills::run_episode(Task::scrape, tool, bowl, o);
+  CHECK_THAT(off.reason, Catch::Contains("does not stand on the table"));
 }

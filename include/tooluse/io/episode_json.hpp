@@ -28,10 +28,13 @@ inline nlohmann::json to_json(const skills::EpisodeResult& r) {
   j["goals"] = nlohmann::json::array();
   for (const auto& g : r.goals) j["goals"].push_back({{"phase", g.phase}, {"target", {g.target.x(), g.target.y(), g.target.z()}}});
   j["sim_time_s"] = r.sim_time_s;
+  if (r.task == Task::scoop && r.grains_poured > 0) j["grains_poured"] = r.grains_poured;
   j["wall_time_s"] = r.wall_time_s;
   j["perception_ms"] = r.perception_ms;
   j["warnings"] = r.warnings;
   j["replayed"] = r.replayed;
+  if (r.base_advance > 0) j["base_advance_m"] = r.base_advance;
+  if (r.out_of_reach) j["out_of_reach"] = true;
   return j;
 }
 

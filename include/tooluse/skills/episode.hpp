@@ -13,6 +13,7 @@
 #include <variant>
 
 #include "tooluse/geometry/kitchen.hpp"
+#include "tooluse/geometry/pool.hpp"
 #include "tooluse/geometry/scanner.hpp"
 #include "tooluse/kinematics/urdf.hpp"
 #include "tooluse/perception/pipeline.hpp"
@@ -70,6 +71,12 @@ struct EpisodeOptions {
   ScoopParameters scoop{};
   CutParameters cut{};
   sim::GrainsOptions grains{.count = 160, .radius = 0.008};
+  /// Grains fill the container to this fraction of the height between its inner bottom and its
+  /// spill level, so many as that takes (poured loose: 58 % of the volume), at most
+  /// `max_grains`; 0: `grains.count` whatever the container. One count for every container
+  /// heaped the mugs and left a single layer in the pans.
+  double grains_fill = 0.85;
+  int max_grains = 600;
   int min_grains_held = 3;
   /// Triangles of the container's collision mesh at most (within 2 cm clustering): Bullet's cost
   /// grows with the triangles near a body, and scans come with tens of thousands.
@@ -89,6 +96,15 @@ struct EpisodeOptions {
   /// a phase that fails there, or ends farther than this from its goal, refuses the episode as
   /// out of reach. 0 turns the rehearsal off.
   double reach_margin = 0.05;  ///< m
+  /// m the robot's base stands closer to the table than its usual place (0.45 m from the front
+  /// edge); a replay needs the value its recording had.
+  double base_advance = 0;
+  /// When the rehearsal finds a goal out of reach, the base drives towards the table in steps of
+  /// 5 cm, up to this far in all, to the first place where every goal is within reach and one
+  /// step beyond (goals at the edge of reach were reached there but the skill failed), and the
+  /// episode starts again from there (0: it never moves).
+  double max_base_advance = 0.15;
+  bool rehearse_only = false;  ///< end once the rehearsal has passed (the search for the base's place)
 };
 
 struct PhaseReport {
@@ -126,6 +142,9 @@ struct EpisodeResult {
   std::vector<SceneSnapshot> snapshots;  ///< one at the end of every phase that ran, and one settled
   Eigen::Isometry3d world_T_container = Eigen::Isometry3d::Identity();  ///< the container's mesh frame
   double material_radius = 0;          ///< of the grains or block spheres (butter: its half size)
+  int grains_poured = 0;               ///< scoop: grains poured into the container
+  double base_advance = 0;             ///< m the base stood closer to the table than usual
+  bool out_of_reach = false;           ///< refused: the rehearsal found a goal the arm cannot reach
   Vector3d table_top_centre = Vector3d::Zero();
   Vector3d table_size = Vector3d::Zero();
   double position_tolerance = 0;       ///< the goal dead band of the skill's phases
@@ -335,15 +354,16 @@ inline DefaultScene default_scene(Task task) {
   return {};
 }
 
-/// Runs one episode. Never throws for bad objects or unreachable goals: the result says why.
-inline EpisodeResult run_episode(Task task, const EpisodeObject& tool_object, const std::optional<EpisodeObject>& container_object,
-                                 const EpisodeOptions& options = {}) {
+namespace detail {
+inline EpisodeResult run_episode_here(Task task, const EpisodeObject& tool_object, const std::optional<EpisodeObject>& container_object,
+                                      const EpisodeOptions& options) {
   const auto wall_start = std::chrono::steady_clock::now();
   EpisodeResult result;
   result.task = task;
   result.tool = tool_object.name;
   result.container = container_object ? container_object->name : "block";
   result.replayed = options.replay.has_value();
+  result.base_advance = options.base_advance;
   result.metric.name = task == Task::scrape ? "material inside the container" : task == Task::scoop ? "grains held after the lift" : "glue joints left across the cut";
   auto finish = [&](std::string reason) {
     result.reason = std::move(reason);
@@ -368,7 +388,11 @@ inline EpisodeResult run_episode(Task task, const EpisodeObject& tool_object, co
 
     if (!(options.tool_collision_cell >= 0.002 && options.tool_collision_cell <= 0.05))
       return finish("the tool's collision cell must be 2 to 50 mm, not " + detail::metres(options.tool_collision_cell));
-    sim::World world;
+    if (!(options.base_advance >= 0 && options.base_advance <= 0.3))
+      return finish("the base's advance towards the table must be 0 to 0.3 m, not " + detail::metres(options.base_advance));
+    sim::WorldOptions world_options;
+    world_options.table_top_centre.x() -= options.base_advance;  // the robot stays at the origin
+    sim::World world(world_options);
     const Vector3d table_top = world.options().table_top_centre;
     result.table_top_centre = table_top;
     result.table_size = world.options().table_size;
@@ -408,6 +432,12 @@ inline EpisodeResult run_episode(Task task, const EpisodeObject& tool_object, co
       const Vector3 lo = cmesh.vertices.rowwise().minCoeff(), hi = cmesh.vertices.rowwise().maxCoeff();
       if ((hi - lo).maxCoeff() > 2.0) return finish("the container is " + detail::metres((hi - lo).maxCoeff()) + " across: are its units metres?");
       // stands on the table with its footprint centre at `place`
+      const Vector3d half_table = 0.5 * world.options().table_size;
+      if (std::abs(place.x() - table_top.x()) + 0.5 * (hi.x() - lo.x()) > half_table.x() ||
+          std::abs(place.y() - table_top.y()) + 0.5 * (hi.y() - lo.y()) > half_table.y())
+        return finish("the container (" + detail::metres(hi.x() - lo.x()) + " by " + detail::metres(hi.y() - lo.y()) +
+                      ") does not stand on the table where it is placed (" + detail::metres(options.container_offset.x()) + ", " +
+                      detail::metres(options.container_offset.y()) + " from the table's centre)");
       world_T_container = detail::translation(place - Vector3d(0.5 * (lo.x() + hi.x()), 0.5 * (lo.y() + hi.y()), lo.z()));
       // a dense scan gets the finest clustering (from 4 mm, growing by a quarter) within the budget
       TriangleMesh collision = cmesh;
@@ -475,8 +505,27 @@ inline EpisodeResult run_episode(Task task, const EpisodeObject& tool_object, co
       butter.emplace(world, tool_body, world_T_tool * tool_T_butter);
       result.material_radius = 0.5 * sim::ButterOptions{}.size.maxCoeff();
     } else if (task == Task::scoop) {
-      grains.emplace(world, place + Vector3d(0, 0, 0.01), 0.6 * container_radius, options.grains);
-      result.material_radius = options.grains.radius;
+      // poured from above the rim, over the middle of the container's mouth
+      const HeightMap map = height_map(container_in_world, 0.004);
+      Pool brim;
+      try {
+        brim = pool_up_to(map, std::numeric_limits<double>::infinity());
+      } catch (const Error& e) {
+        return finish(std::string("nothing can be poured into the container: ") + e.what());
+      }
+      sim::GrainsOptions go = options.grains;
+      if (options.grains_fill > 0) {
+        const Pool fill = pool_up_to(map, brim.bottom + options.grains_fill * (brim.spill - brim.bottom));
+        const double grain_volume = 4.0 / 3.0 * std::numbers::pi * std::pow(go.radius, 3);
+        go.count = std::clamp(static_cast<int>(std::lround(0.58 * fill.volume / grain_volume)), 1, options.max_grains);
+      }
+      const double mouth_radius = std::sqrt(brim.area / std::numbers::pi);
+      if (!(0.7 * mouth_radius > go.radius))
+        return finish("the container's mouth (" + detail::metres(2 * mouth_radius) + " across) is too narrow to pour grains of " +
+                      detail::metres(2 * go.radius) + " into");
+      grains.emplace(world, Vector3d(brim.centroid.x(), brim.centroid.y(), container_top + 0.005), 0.7 * mouth_radius, go);
+      result.material_radius = go.radius;
+      result.grains_poured = go.count;
     } else {
       cut_centre = place;
       cut_direction = horizontal(place - Vector3d(0, -0.19, 0));
@@ -485,8 +534,16 @@ inline EpisodeResult run_episode(Task task, const EpisodeObject& tool_object, co
       block.emplace(world, place, bo);
       result.material_radius = bo.radius;
     }
-    // robot still while the material settles
-    for (int s = 0; s < static_cast<int>(1.0 / world.dt()); ++s) {
+    // robot still while the material settles; poured grains first fall from their column's top
+    // (a narrow mouth stacks them high) to the bottom
+    double settle = 1.0;
+    if (grains) {
+      settle = 1.5;
+      double highest = container_bottom;
+      for (const Vector3d& p : grains->positions()) highest = std::max(highest, p.z());
+      settle += std::sqrt(2 * (highest - container_bottom) / 9.81);
+    }
+    for (int s = 0; s < static_cast<int>(settle / world.dt()); ++s) {
       robot.command_velocities(Eigen::VectorXd::Zero(kArmDof));
       world.step();
     }
@@ -603,6 +660,7 @@ inline EpisodeResult run_episode(Task task, const EpisodeObject& tool_object, co
         }
         if (why->phase != "above") break;
       }
+      result.out_of_reach = true;
       return why->reason;
     };
     result.position_tolerance = task == Task::scrape  ? options.scrape.tolerances.position
@@ -618,6 +676,7 @@ inline EpisodeResult run_episode(Task task, const EpisodeObject& tool_object, co
       auto build = [&](const ScrapeParameters& p) { return make_scrape<kArmDof>(chain, held, scene, base_T_hand * held.features.heel.value, p); };
       const auto parameters = reachable(options.scrape, build);
       if (const auto* why = std::get_if<std::string>(&parameters)) return finish(*why);
+      if (options.rehearse_only) return finish("every goal within reach");
       status = run(build(std::get<ScrapeParameters>(parameters)));
     } else if (task == Task::scoop) {
       ScoopScene scene;
@@ -634,6 +693,7 @@ inline EpisodeResult run_episode(Task task, const EpisodeObject& tool_object, co
       auto build = [&](const ScoopParameters& p) { return make_scoop<kArmDof>(chain, held, scene, p); };
       const auto parameters = reachable(options.scoop, build);
       if (const auto* why = std::get_if<std::string>(&parameters)) return finish(*why);
+      if (options.rehearse_only) return finish("every goal within reach");
       status = run(build(std::get<ScoopParameters>(parameters)));
     } else {
       CutScene scene;
@@ -645,6 +705,7 @@ inline EpisodeResult run_episode(Task task, const EpisodeObject& tool_object, co
       auto build = [&](const CutParameters& p) { return make_cut<kArmDof>(chain, held, scene, p); };
       const auto parameters = reachable(options.cut, build);
       if (const auto* why = std::get_if<std::string>(&parameters)) return finish(*why);
+      if (options.rehearse_only) return finish("every goal within reach");
       status = run(build(std::get<CutParameters>(parameters)));
     }
 
@@ -685,6 +746,44 @@ inline EpisodeResult run_episode(Task task, const EpisodeObject& tool_object, co
     result.success = false;
     return finish(e.what());
   }
+}
+}  // namespace detail
+
+/// Runs one episode. Never throws for bad objects or unreachable goals: the result says why.
+/// A goal out of the arm's reach moves the base closer to the table (`max_base_advance`) before
+/// the episode is refused.
+inline EpisodeResult run_episode(Task task, const EpisodeObject& tool_object, const std::optional<EpisodeObject>& container_object,
+                                 const EpisodeOptions& options = {}) {
+  EpisodeResult result = detail::run_episode_here(task, tool_object, container_object, options);
+  if (options.replay || options.rehearse_only || !result.out_of_reach) return result;
+  const std::string first_reason = result.reason;
+  double wall = result.wall_time_s;
+  const double limit = options.base_advance + options.max_base_advance + 1e-9;
+  EpisodeOptions closer = options;
+  closer.rehearse_only = true;
+  bool within_reach = false;
+  while (!within_reach && closer.base_advance + 0.05 <= limit) {
+    closer.base_advance += 0.05;
+    EpisodeResult probe = detail::run_episode_here(task, tool_object, container_object, closer);
+    wall += probe.wall_time_s;
+    within_reach = !probe.out_of_reach;
+    if (!within_reach) result = std::move(probe);
+  }
+  if (!within_reach) {
+    if (closer.base_advance > options.base_advance)
+      result.reason += " (and so with the base driven up to " + detail::metres(closer.base_advance - options.base_advance) + " closer)";
+    result.wall_time_s = wall;
+    return result;
+  }
+  if (closer.base_advance + 0.05 <= limit) closer.base_advance += 0.05;
+  closer.rehearse_only = false;
+  result = detail::run_episode_here(task, tool_object, container_object, closer);
+  result.wall_time_s += wall;
+  char replay[64];
+  std::snprintf(replay, sizeof replay, "replay with --set episode.base_advance=%.2f", closer.base_advance);
+  result.warnings.push_back("the base drove " + detail::metres(closer.base_advance - options.base_advance) + " closer to the table (" + replay +
+                            "): where it stood, " + first_reason);
+  return result;
 }
 
 }  // namespace tooluse::skills

@@ -74,6 +74,10 @@ inline const std::vector<EpisodeSetting>& episode_settings() {
     s.push_back(setting("episode.tool_collision_cell", "m", "grid cell splitting the tool's mesh into convex pieces", [](EpisodeOptions& o) -> double& { return o.tool_collision_cell; }, 0.002, 1.0));
     s.push_back(setting("episode.container_triangle_budget", "count", "triangles of the container's collision mesh at most", [](EpisodeOptions& o) -> int& { return o.container_triangle_budget; }, 12, 1e7));
 
+    s.push_back(setting("episode.container_x", "m", "where the container stands: from the table's centre, away from the robot", [](EpisodeOptions& o) -> double& { return o.container_offset.x(); }, -0.5, 0.5));
+    s.push_back(setting("episode.container_y", "m", "where the container stands: from the table's centre, to the robot's left", [](EpisodeOptions& o) -> double& { return o.container_offset.y(); }, -0.8, 0.8));
+    s.push_back(setting("episode.base_advance", "m", "the base stands this much closer to the table", [](EpisodeOptions& o) -> double& { return o.base_advance; }, 0.0, 0.3));
+    s.push_back(setting("episode.max_base_advance", "m", "the base may drive this much closer when a goal is out of reach", [](EpisodeOptions& o) -> double& { return o.max_base_advance; }, 0.0, 0.3));
     s.push_back(setting("episode.reach_margin", "m", "a rehearsed phase ending farther than this from its goal is out of reach (0: no rehearsal)", [](EpisodeOptions& o) -> double& { return o.reach_margin; }, 0.0, 10.0));
 
     s.push_back(setting("scrape.above_height", "m", "above the edge point", [](EpisodeOptions& o) -> double& { return o.scrape.above_height; }, 0.0, 2.0));
@@ -101,7 +105,9 @@ inline const std::vector<EpisodeSetting>& episode_settings() {
     detail::add_stop_settings(s, "scoop.insert", [](EpisodeOptions& o) -> control::StopConditions& { return o.scoop.insert; });
     detail::add_stop_settings(s, "scoop.scoop", [](EpisodeOptions& o) -> control::StopConditions& { return o.scoop.scoop; });
     detail::add_stop_settings(s, "scoop.lift", [](EpisodeOptions& o) -> control::StopConditions& { return o.scoop.lift_stop; });
-    s.push_back(setting("grains.count", "count", "grains settled in the container", [](EpisodeOptions& o) -> int& { return o.grains.count; }, 1, 100000));
+    s.push_back(setting("grains.fill", "", "fraction of the container's depth the grains fill (0: grains.count)", [](EpisodeOptions& o) -> double& { return o.grains_fill; }, 0.0, 1.0));
+    s.push_back(setting("grains.max_count", "count", "grains poured at most when filling", [](EpisodeOptions& o) -> int& { return o.max_grains; }, 1, 100000));
+    s.push_back(setting("grains.count", "count", "grains poured when grains.fill is 0", [](EpisodeOptions& o) -> int& { return o.grains.count; }, 1, 100000));
     s.push_back(setting("grains.radius", "m", "of each grain", [](EpisodeOptions& o) -> double& { return o.grains.radius; }, 0.001, 0.1));
     s.push_back(setting("grains.mass", "kg", "of each grain", [](EpisodeOptions& o) -> double& { return o.grains.mass; }, 1e-6, 10.0));
     s.push_back(setting("grains.friction", "", "of each grain", [](EpisodeOptions& o) -> double& { return o.grains.friction; }, 0.0, 10.0));

@@ -1,0 +1,70 @@
+#include "tooluse/geometry/pool.hpp"
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "tooluse/geometry/primitives.hpp"
+
+using tooluse::Pool;
+using tooluse::TriangleMesh;
+
+namespace {
+constexpr double kPi = std::numbers::pi;
+// the volume of a cone's frustum between radii r0 and r1, h high
+double frustum(double r0, double r1, double h) { return kPi * h / 3 * (r0 * r0 + r0 * r1 + r1 * r1); }
+}  // namespace
+
+TEST_CASE("a pool fills a pot and a bowl as their shapes say", "[geometry][pool]") {
+  SECTION("a straight pot, 10 cm radius, 16 cm deep, half full") {
+    const TriangleMesh pot = tooluse::make_vessel({{0, 0}, {0.10, 0}, {0.10, 0.16}}, 0.003, 64);
+    const Pool half = tooluse::pool_filled(pot, 0.5);
+    CHECK(half.bottom == Approx(0.0).margin(1e-9));
+    CHECK(half.spill == Approx(0.16).margin(0.004));
+    CHECK(half.level == Approx(0.08).margin(0.002));
+    // the cells along the wall are the wall's: a cell's width less radius, at most
+    CHECK(half.volume == Approx(kPi * 0.01 * 0.08).epsilon(0.06));
+    CHECK(half.area == Approx(kPi * 0.01).epsilon(0.06));
+    CHECK(half.centroid.norm() < 0.002);
+  }
+  SECTION("a bowl widening from 5 to 8 cm over 6 cm, filled to 3 cm") {
+    const TriangleMesh bowl = tooluse::make_vessel({{0, 0}, {0.05, 0}, {0.08, 0.06}}, 0.004, 64);
+    const Pool pool = tooluse::pool_up_to(tooluse::height_map(bowl, 0.004), 0.03);
+    CHECK(pool.level == Approx(0.03));
+    CHECK(pool.volume == Approx(frustum(0.05, 0.065, 0.03)).epsilon(0.06));
+    CHECK(tooluse::pool_filled(bowl, 1.0).volume == Approx(frustum(0.05, 0.08, 0.06)).epsilon(0.06));
+    CHECK(tooluse::pool_filled(bowl, 0.0).volume == 0.0);
+  }
+}
+
+TEST_CASE("a pool lies in the hollow, not at the footprint's centre, and spills at the lowest rim", "[geometry][pool]") {
+  const TriangleMesh pan = tooluse::make_vessel({{0, 0}, {0.09, 0}, {0.12, 0.045}}, 0.004, 64);
+  TriangleMesh with_handle = tooluse::merged(
+      pan, tooluse::transformed(tooluse::make_box({0.18, 0.025, 0.015}), Eigen::Affine3d(Eigen::Translation3d(0.198, 0, 0.025))));
+  const Pool plain = tooluse::pool_filled(pan, 0.5), handled = tooluse::pool_filled(with_handle, 0.5);
+  CHECK(handled.centroid.norm() < 0.002);  // the footprint's centre is 8 cm towards the handle
+  CHECK(handled.volume == Approx(plain.volume).epsilon(1e-9));
+
+  // tilted 15 degrees about x: it spills at the rim's lowest point, r sin(15°) below the rim
+  const TriangleMesh cup = tooluse::make_vessel({{0, 0}, {0.05, 0}, {0.05, 0.10}}, 0.003, 64);
+  const double tilt = 15 * kPi / 180;
+  const TriangleMesh tilted = tooluse::transformed(cup, Eigen::Affine3d(Eigen::AngleAxisd(tilt, Eigen::Vector3d::UnitX())));
+  const Pool brim = tooluse::pool_up_to(tooluse::height_map(tilted, 0.002), std::numeric_limits<double>::infinity());
+  const double lowest_rim = 0.10 * std::cos(tilt) - 0.05 * std::sin(tilt);
+  const double lowest_inside = -0.05 * std::sin(tilt);
+  CHECK(brim.spill == Approx(lowest_rim).margin(0.003));
+  CHECK(brim.bottom == Approx(lowest_inside).margin(0.003));
+}
+
+TEST_CASE("a pool refuses what holds nothing and bad input, naming it", "[geometry][pool]") {
+  const TriangleMesh slab = tooluse::make_box({0.2, 0.2, 0.02});
+  CHECK_THROWS_WITH(tooluse::pool_filled(slab, 0.5), Catch::Contains("holds nothing"));
+  TriangleMesh bad = slab;
+  bad.vertices(2, 0) = std::numeric_limits<double>::quiet_NaN();
+  CHECK_THROWS_WITH(tooluse::pool_filled(bad, 0.5), Catch::Contains("non-finite"));
+  CHECK_THROWS_WITH(tooluse::pool_filled(TriangleMesh{}, 0.5), Catch::Contains("no faces"));
+  const TriangleMesh bowl = tooluse::make_vessel({{0, 0}, {0.05, 0}, {0.08, 0.06}}, 0.004, 32);
+  CHECK_THROWS_WITH(tooluse::pool_filled(bowl, 1.5), Catch::Contains("fill fraction"));
+  CHECK_THROWS_WITH(tooluse::height_map(bowl, 0.0), Catch::Contains("cell"));
+}
