@@ -86,7 +86,8 @@ struct EpisodeOptions {
   /// table instead of parting it; 0.5 is food on a wooden board.
   sim::BlockOptions block{.nx = 8, .ny = 6, .nz = 2, .radius = 0.008, .friction = 0.5};
   /// Cell of the grid that splits the tool's mesh into convex pieces for the simulation: smaller
-  /// keeps shallower hollows (a spoon's bowl) open, at more pieces to collide.
+  /// keeps shallower hollows (a spoon's bowl) open, at more pieces to collide. A scoop's cell is
+  /// at most twice its perceived hollow's depth (not below 4 mm).
   double tool_collision_cell = 0.012;
   /// Replays these joint positions instead of running the skill (same scene, same seed): the arm
   /// tracks them with velocity commands, feed-forward plus `replay_gain` times the position error.
@@ -101,8 +102,9 @@ struct EpisodeOptions {
   double base_advance = 0;
   /// When the rehearsal finds a goal out of reach, the base drives towards the table in steps of
   /// 5 cm, up to this far in all, to the first place where every goal is within reach and one
-  /// step beyond (goals at the edge of reach were reached there but the skill failed), and the
-  /// episode starts again from there (0: it never moves).
+  /// step beyond (goals at the edge of reach were reached there but the skill failed; back to
+  /// the first place if the step beyond is out of reach again), and the episode starts again
+  /// from there (0: it never moves).
   double max_base_advance = 0.15;
   bool rehearse_only = false;  ///< end once the rehearsal has passed (the search for the base's place)
 };
@@ -483,7 +485,14 @@ inline EpisodeResult run_episode_here(Task task, const EpisodeObject& tool_objec
                            {"r_gripper_l_finger_joint", 0.1}};
     sim::Robot robot(world, robot_model, ro);
     const Eigen::Isometry3d world_T_hand = robot.world_T_link(hand);
-    btRigidBody* tool_body = world.add_compound("tool", detail::convex_cells(tool_object.mesh, options.tool_collision_cell), 0.12,
+    // a scoop's hollow must stay open in the collision shape: the 12 mm cell filled the scanned
+    // YCB spoon's 3 mm hollow in, and it held 2 grains out of the YCB bowl; at 6 mm it held 4
+    double cell = options.tool_collision_cell;
+    if (task == Task::scoop) {
+      const double hollow = tool_seen.model.parts[static_cast<std::size_t>(tool_seen.features.action_part)].cavity.max_depth;
+      if (hollow > 0) cell = std::clamp(2 * hollow, std::min(0.004, cell), cell);
+    }
+    btRigidBody* tool_body = world.add_compound("tool", detail::convex_cells(tool_object.mesh, cell), 0.12,
                                                 world_T_hand * held.link_T_tool, {0.5});
     robot.attach(tool_body, hand);
 
@@ -775,10 +784,22 @@ inline EpisodeResult run_episode(Task task, const EpisodeObject& tool_object, co
     result.wall_time_s = wall;
     return result;
   }
-  if (closer.base_advance + 0.05 <= limit) closer.base_advance += 0.05;
+  // one step beyond the first place within reach, unless that is too close: reach is not
+  // monotonic (a tall pitcher's rim came within reach 5 cm closer and out of it again at 10)
+  const double within = closer.base_advance;
   closer.rehearse_only = false;
-  result = detail::run_episode_here(task, tool_object, container_object, closer);
-  result.wall_time_s += wall;
+  result.out_of_reach = true;
+  if (within + 0.05 <= limit) {
+    closer.base_advance = within + 0.05;
+    result = detail::run_episode_here(task, tool_object, container_object, closer);
+    wall += result.wall_time_s;
+  }
+  if (result.out_of_reach) {
+    closer.base_advance = within;
+    result = detail::run_episode_here(task, tool_object, container_object, closer);
+    wall += result.wall_time_s;
+  }
+  result.wall_time_s = wall;
   char replay[64];
   std::snprintf(replay, sizeof replay, "replay with --set episode.base_advance=%.2f", closer.base_advance);
   result.warnings.push_back("the base drove " + detail::metres(closer.base_advance - options.base_advance) + " closer to the table (" + replay +
