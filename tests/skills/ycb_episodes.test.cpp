@@ -59,3 +59,16 @@ TEST_CASE("YCB: the spoon scoops grains from the YCB bowl, its shallow bowl held
   }
   CHECK(frames > 10);
 }
+
+TEST_CASE("YCB: the pitcher, out of reach where the base stands, is scraped from the nearest place within reach", "[skills][sim][assets]") {
+  // its rim is within reach 5 cm closer and, for the spatula, out of it again 10 cm closer: the
+  // episode goes back to 5 cm rather than refusing
+  const auto r = skills::run_episode(Task::scrape, ycb("033_spatula"), ycb("019_pitcher_base"));
+  INFO(r.reason);
+  CHECK_FALSE(r.out_of_reach);
+  CHECK(r.base_advance == Approx(0.05));
+  REQUIRE(r.phases.size() == 3);
+  for (const auto& p : r.phases) CHECK(p.reached);
+  REQUIRE_FALSE(r.warnings.empty());
+  CHECK_THAT(r.warnings.back(), Catch::Contains("the base drove 0.050 m closer") && Catch::Contains("out of the arm's reach"));
+}
