@@ -104,6 +104,50 @@ TEST_CASE("containers: the rim height comes from the data, a superparaboloid is 
   CHECK(std::abs(r.model.rim.centre.z() - c.truth.rim_centre.z()) < 0.002);
 }
 
+TEST_CASE("containers: a cone of directions keeps the opening facing where it may face", "[perception][container]") {
+  // A trough lying along x, open towards +y: with no prior its opening is +y; told the opening
+  // faces within 30 degrees of z, the best it can do is at that cone's edge, never sideways.
+  std::vector<Vector3d> points;
+  for (int i = 0; i < 60; ++i)
+    for (int k = 0; k <= 40; ++k) {
+      const double t = std::numbers::pi * k / 40;
+      points.emplace_back(-0.1 + 0.2 * i / 59.0, -0.05 * std::sin(t), 0.05 * std::cos(t));
+    }
+  for (double x : {-0.1, 0.1})  // its two end walls, half discs
+    for (double y = -0.05; y <= 0; y += 0.003)
+      for (double z = -0.05; z <= 0.05; z += 0.003)
+        if (std::hypot(y, z) < 0.05) points.emplace_back(x, y, z);
+  tooluse::Points3 trough(3, static_cast<Eigen::Index>(points.size()));
+  for (std::size_t i = 0; i < points.size(); ++i) trough.col(static_cast<Eigen::Index>(i)) = points[i];
+  const auto free = p::deepest_opening(trough, p::cube_directions(), 0.005);
+  CHECK(free.up.dot(Vector3d::UnitY()) > std::cos(5.0 * std::numbers::pi / 180));
+  const p::DirectionCone up_cone{Vector3d::UnitZ(), 30.0 * std::numbers::pi / 180};
+  const auto held = p::deepest_opening(trough, p::cube_directions(), 0.005, up_cone);
+  CHECK(held.up.dot(Vector3d::UnitZ()) >= std::cos(30.0 * std::numbers::pi / 180) - 1e-9);
+  CHECK(held.up.dot(Vector3d::UnitY()) > 0.3);  // tipped as far towards the opening as allowed
+  CHECK(held.volume < free.volume);
+  CHECK_THROWS_WITH(p::deepest_opening(trough, p::cube_directions(), 0.005, {Vector3d(0, 0, 2), 0.5}), Catch::Contains("unit axis"));
+
+  // A jug whose scan is closed 1.5 cm under its rim (as a reconstructed scan of a narrow, deep
+  // jug is), seen from the robot's side: told it stands upright, its rim is found at the top.
+  const double radius = 0.06, height = 0.24;
+  const tooluse::TriangleMesh jug = tooluse::make_revolved(
+      {{0, 0}, {radius, 0}, {radius, height}, {radius - 0.005, height}, {radius - 0.005, height - 0.015}, {0, height - 0.015}}, 64);
+  const tooluse::LabelledObject object{"jug", {{"body", jug}}};
+  const auto cloud = test_support::scanned_cloud(object, Vector3d(-0.64, 0.0, 0.77), 3, 0.7);
+  p::PerceptionOptions upright;
+  upright.container.opening_within = up_cone;
+  const auto r = p::perceive_container(cloud.points, upright);
+  const double tilt = std::acos(std::clamp(r.model.rim.normal.z(), -1.0, 1.0)) * 180 / std::numbers::pi;
+  std::printf("\nclosed jug, upright prior: rim tilt %.1f deg, centre %.1f mm off, rim height %.1f mm off, radius %.1f mm off\n", tilt,
+              1000 * r.model.rim.centre.head<2>().norm(), 1000 * (r.model.rim.centre.z() - height),
+              1000 * (r.model.rim.radius() - (radius - 0.0025)));
+  CHECK(tilt < 5.0);
+  CHECK(std::abs(r.model.rim.centre.z() - height) < 0.005);
+  CHECK(r.model.rim.centre.head<2>().norm() < 0.008);
+  CHECK(std::abs(r.model.rim.radius() - (radius - 0.0025)) < 0.008);
+}
+
 TEST_CASE("containers: clouds that hold nothing are refused with a reason", "[perception][container][errors]") {
   using Catch::Contains;
   const auto plate = tooluse::sample_surface(tooluse::make_box({0.2, 0.2, 0.004}), 4000, 1);

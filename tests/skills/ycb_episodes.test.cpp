@@ -60,15 +60,18 @@ TEST_CASE("YCB: the spoon scoops grains from the YCB bowl, its shallow bowl held
   CHECK(frames > 10);
 }
 
-TEST_CASE("YCB: the pitcher, out of reach where the base stands, is scraped from the nearest place within reach", "[skills][sim][assets]") {
-  // its rim is within reach 5 cm closer and, for the spatula, out of it again 10 cm closer: the
-  // episode goes back to 5 cm rather than refusing
-  const auto r = skills::run_episode(Task::scrape, ycb("033_spatula"), ycb("019_pitcher_base"));
+TEST_CASE("YCB: the pitcher, its scan closed under the rim, is seen upright and scraped into", "[skills][sim][assets]") {
+  // The scan's surface closes 1.5-2 cm under the pitcher's rim. Read with no prior, its scanned
+  // front half held more lying on its back and the rim came out 12 cm low and sideways; standing
+  // on the table, its opening faces up.
+  const auto container = ycb("019_pitcher_base");
+  const auto r = skills::run_episode(Task::scrape, ycb("033_spatula"), container);
   INFO(r.reason);
-  CHECK_FALSE(r.out_of_reach);
-  CHECK(r.base_advance == Approx(0.05));
-  REQUIRE(r.phases.size() == 3);
-  for (const auto& p : r.phases) CHECK(p.reached);
-  REQUIRE_FALSE(r.warnings.empty());
-  CHECK_THAT(r.warnings.back(), Catch::Contains("the base drove 0.050 m closer") && Catch::Contains("out of the arm's reach"));
+  REQUIRE(r.container_model.has_value());
+  const auto& rim = r.container_model->rim;
+  const Eigen::Vector3d top = r.world_T_container * Eigen::Vector3d(container.mesh.vertices.rowwise().maxCoeff());
+  CHECK(rim.normal.z() > std::cos(12.0 * std::numbers::pi / 180));
+  CHECK(std::abs(rim.centre.z() - top.z()) < 0.01);
+  CHECK(r.base_advance == 0);
+  CHECK(r.success);
 }

@@ -122,16 +122,34 @@ inline Cavity cavity_along(const Eigen::Ref<const Points3>& points, const Vector
   return out;
 }
 
+/// A cone of directions: its unit axis and half-angle (radians). The default admits every direction.
+struct DirectionCone {
+  Vector3 axis = Vector3::UnitZ();
+  double half_angle = 3.14159265358979323846;
+  bool admits(const Vector3& d) const { return axis.dot(d) >= std::cos(half_angle) - 1e-12; }
+};
+
 /// The turn in which the cloud holds the most: the best of `candidates` (and their opposites),
 /// then a local search of a few degrees around it. `candidates` are directions, one per column.
-inline Cavity deepest_opening(const Eigen::Ref<const Points3>& points, const Eigen::Ref<const Points3>& candidates, double cell) {
+/// Only directions within `within` are tried (the cone's axis always is): a container known to
+/// stand upright is not read as the half-shell of its scanned front lying on its back.
+inline Cavity deepest_opening(const Eigen::Ref<const Points3>& points, const Eigen::Ref<const Points3>& candidates, double cell,
+                              const DirectionCone& within = {}) {
+  if (!(std::abs(within.axis.norm() - 1) < 1e-6) || !(within.half_angle >= 0))
+    throw Error("deepest_opening: the cone of directions needs a unit axis and a half-angle of at least 0");
   Cavity best;
   best.volume = -1;
   for (Eigen::Index k = 0; k < candidates.cols(); ++k)
     for (double sign : {1.0, -1.0}) {
-      const Cavity c = cavity_along(points, sign * candidates.col(k), cell);
+      const Vector3 d = sign * candidates.col(k);
+      if (!within.admits(d)) continue;
+      const Cavity c = cavity_along(points, d, cell);
       if (c.volume > best.volume) best = c;
     }
+  if (within.half_angle < 3.14159265358979323846) {
+    const Cavity c = cavity_along(points, within.axis, cell);
+    if (c.volume > best.volume) best = c;
+  }
   for (double degrees : {12.0, 6.0, 3.0}) {
     bool moved = true;
     for (int round = 0; moved && round < 4; ++round) {
@@ -139,7 +157,9 @@ inline Cavity deepest_opening(const Eigen::Ref<const Points3>& points, const Eig
       const Vector3 t1 = best.up.unitOrthogonal(), t2 = best.up.cross(t1);
       const double a = degrees * 3.14159265358979323846 / 180.0;
       for (const Vector3& t : {t1, Vector3(-t1), t2, Vector3(-t2)}) {
-        const Cavity c = cavity_along(points, std::cos(a) * best.up + std::sin(a) * t, cell);
+        const Vector3 d = std::cos(a) * best.up + std::sin(a) * t;
+        if (!within.admits(d)) continue;
+        const Cavity c = cavity_along(points, d, cell);
         if (c.volume > best.volume * (1 + 1e-9)) {
           best = c;
           moved = true;

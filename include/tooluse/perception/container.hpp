@@ -54,6 +54,10 @@ struct ContainerModel {
 struct ContainerOptions {
   double cavity_cell_voxels = 2.5;
   double rim_band_voxels = 1.0;   ///< thickness of the top band taken as the rim
+  /// Where the opening may face, in the cloud's frame. Every direction by default (a cloud stored
+  /// upside down or on its side works); a container known to stand upright sets a cone about its
+  /// up, so the scanned front half of a tall jug is not read as a trough lying on its back.
+  DirectionCone opening_within{};
   bool fit_shape = true;          ///< also fit a superparaboloid (the classic container model)
   superquadric::FitOptions shape_fit{.model = superquadric::ModelChoice::superparaboloid, .max_explore_points = 150,
                                      .max_final_points = 600};
@@ -161,7 +165,7 @@ inline ContainerModel build_container_model(const Points3& points, double voxel_
   const double cell = options.cavity_cell_voxels * voxel_size;
   Points3 candidates(3, 16);
   candidates << axes.axes, cube_directions();
-  m.cavity = deepest_opening(points, candidates, cell);
+  m.cavity = deepest_opening(points, candidates, cell, options.opening_within);
   // It holds something when the water would stand two voxels deep over a tenth of its outline
   // (water over unseen cells counts: a narrow neck seen from the side hides its inside).
   if (!(m.cavity.volume > 0.2 * voxel_size * m.cavity.footprint))
@@ -184,7 +188,7 @@ inline ContainerModel build_container_model(const Points3& points, double voxel_
     for (std::size_t k = 0; k < rim.size(); ++k) r.col(static_cast<Eigen::Index>(k)) = points.col(rim[k]);
     Vector3 normal = principal_axes(r).axes.col(2);
     if (normal.dot(up) < 0) normal = -normal;
-    if (normal.dot(up) > std::cos(20.0 * std::numbers::pi / 180)) up = normal;
+    if (normal.dot(up) > std::cos(20.0 * std::numbers::pi / 180) && options.opening_within.admits(normal)) up = normal;
   }
   const Vector3 e1 = up.unitOrthogonal(), e2 = up.cross(e1);
   std::vector<Eigen::Vector2d> flat;

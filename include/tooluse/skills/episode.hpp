@@ -454,7 +454,11 @@ inline EpisodeResult run_episode_here(Task task, const EpisodeObject& tool_objec
       Points3 cloud_world;
       if (container_object->cloud) cloud_world = world_T_container * *container_object->cloud;
       else cloud_world = scan_mesh(container_in_world, head_views, DepthCamera{}, options.seed + 1).points;
-      auto container_seen = perception::perceive_container(cloud_world, options.perception);
+      // it stands on the table: its opening faces up, give or take a tilted rim
+      perception::PerceptionOptions container_perception = options.perception;
+      if (container_perception.container.opening_within.half_angle >= std::numbers::pi)
+        container_perception.container.opening_within = {Vector3::UnitZ(), 30.0 * std::numbers::pi / 180};
+      auto container_seen = perception::perceive_container(cloud_world, container_perception);
       result.perception_ms += container_seen.time_ms;
       result.warnings.insert(result.warnings.end(), container_seen.warnings.begin(), container_seen.warnings.end());
       seen_container = container_seen.model;
