@@ -149,6 +149,62 @@ TEST_CASE("a stalled phase reports that its goal is out of reach", "[control][ph
   CHECK(runner.log()[0].final_goal_distance > 1.0);
 }
 
+TEST_CASE("a phase held short of its goal ends as blocked only when it asks to", "[control][phase]") {
+  // A wall 2 cm before the goal holds the arm; the arm shakes against it, so neither twist
+  // window stays still: without the blocked stop the phase times out, with it the phase ends
+  // there, reached, `blocked_seconds` after its last progress.
+  for (const double blocked_seconds : {0.0, 1.0}) {
+    GoalSetup s;
+    const Vector3d target = tool_position(start_q()) + Vector3d(0.06, 0.0, -0.03);
+    s.params.set(s.target, target);
+    s.params.set(s.goal_R, tool_rotation(start_q()));
+    ctl::StopConditions stop{.twist_threshold = 0.002, .activation_distance = 0.08, .timeout_seconds = 10.0, .blocked_seconds = blocked_seconds};
+    ctl::PhaseRunner<8> runner;
+    runner.add(ctl::make_phase<8>("push", ctl::make_controller<8>(arm(), &s.params, std::tuple<>{}, s.soft_blocks(0.005)),
+                                  ex::distance(s.tool, ex::parameter(s.target)), ex::world_T_link(arm(), "r_gripper_tool_frame"), stop));
+    ctl::PhaseInput<8> in;
+    ctl::PhaseOutput<8> out;
+    in.q = start_q();
+    in.q_dot_measured.setZero();
+    ctl::RunnerStatus status = ctl::RunnerStatus::running;
+    double held_since = -1;
+    for (int t = 0; t < 2000 && status == ctl::RunnerStatus::running; ++t) {
+      in.time = 0.01 * t;
+      status = runner.update(in, out);
+      const Eigen::Matrix<double, 8, 1> next = in.q + out.command * 0.01;
+      if ((tool_position(next) - target).norm() > 0.02) {
+        in.q = next;
+        in.q_dot_measured = out.command;
+      } else {
+        if (held_since < 0) held_since = in.time;
+        in.q_dot_measured.setConstant(t % 2 ? 0.05 : -0.05);
+      }
+    }
+    INFO("blocked_seconds " << blocked_seconds);
+    REQUIRE(held_since > 0);
+    REQUIRE(runner.log().size() == 1);
+    const auto& e = runner.log()[0];
+    CHECK(e.final_goal_distance == Approx(0.02).margin(0.003));
+    if (blocked_seconds == 0) {
+      CHECK(e.end == ctl::PhaseEnd::timeout);
+      CHECK(status == ctl::RunnerStatus::failed);
+    } else {
+      CHECK(e.end == ctl::PhaseEnd::blocked);
+      CHECK(ctl::reached_goal(e.end));
+      CHECK(status == ctl::RunnerStatus::finished);
+      CHECK(e.end_time > held_since + 0.5 * blocked_seconds);
+      CHECK(e.end_time < held_since + blocked_seconds + 0.1);
+    }
+  }
+  GoalSetup s;
+  s.params.set(s.target, Vector3d(0.5, 0, 0.8));
+  s.params.set(s.goal_R, Eigen::Matrix3d::Identity());
+  CHECK_THROWS_WITH(ctl::make_phase<8>("bad", ctl::make_controller<8>(arm(), &s.params, std::tuple<>{}, s.soft_blocks(0.005)),
+                                       ex::distance(s.tool, ex::parameter(s.target)), ex::world_T_link(arm(), "r_gripper_tool_frame"),
+                                       ctl::StopConditions{.blocked_seconds = 1.0, .blocked_progress = 0.0}),
+                    Catch::Contains("blocked stop"));
+}
+
 TEST_CASE("the phase runner sequences phases and logs why each ended", "[control][phase]") {
   GoalSetup above, down;
   const Vector3d target = tool_position(start_q()) + Vector3d(0.1, 0.05, -0.15);

@@ -8,8 +8,13 @@
 // either window passes, or on contact where the phase asks for it. Beyond the original, a phase
 // whose commanded window stays still for `stall_seconds` outside the activation distance ends as
 // `stalled` (an unreachable goal), and one that runs past `timeout_seconds` ends as `timeout`,
-// so that no phase can hang a skill.
+// so that no phase can hang a skill. A phase that asks for it (`blocked_seconds` > 0) also ends,
+// as reached, when within the activation distance its goal distance has come no
+// `blocked_progress` closer for `blocked_seconds`: what the tool pushes against holds it there
+// (a scoop's bowl turning in grains that jostle it, so neither window ever stays still).
 #include <array>
+#include <cmath>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -24,6 +29,7 @@ enum class PhaseEnd : std::uint8_t {
   commanded_still,  ///< the commanded twist stayed below the threshold: goal reached
   contact,          ///< the tool touched something and the phase stops on contact
   stalled,          ///< the command went still far from the goal: the goal is out of reach
+  blocked,          ///< near the goal, held where it is by what it pushes against (when asked for)
   timeout,
   failed,           ///< the controller found no command
 };
@@ -35,13 +41,14 @@ inline const char* to_string(PhaseEnd e) {
     case PhaseEnd::commanded_still: return "commanded velocity near zero";
     case PhaseEnd::contact: return "contact";
     case PhaseEnd::stalled: return "stalled away from the goal";
+    case PhaseEnd::blocked: return "held short of the goal by what it pushes against";
     case PhaseEnd::timeout: return "timeout";
     case PhaseEnd::failed: return "controller failed";
   }
   return "unknown";
 }
 inline bool reached_goal(PhaseEnd e) {
-  return e == PhaseEnd::measured_still || e == PhaseEnd::commanded_still || e == PhaseEnd::contact;
+  return e == PhaseEnd::measured_still || e == PhaseEnd::commanded_still || e == PhaseEnd::contact || e == PhaseEnd::blocked;
 }
 
 struct StopConditions {
@@ -51,6 +58,8 @@ struct StopConditions {
   int window = 10;                  ///< samples, at most TwistWindow::capacity
   double stall_seconds = 2.0;
   double timeout_seconds = 60.0;
+  double blocked_seconds = 0;       ///< > 0: end, reached, after this long no closer near the goal
+  double blocked_progress = 0.002;  ///< m closer that counts as progress
 };
 
 /// The last `size` twists, without allocation.
@@ -127,6 +136,8 @@ class Phase final : public PhaseInterface<N> {
     if (!(stop_.twist_threshold > 0)) throw Error("phase '" + name_ + "': twist threshold must be positive");
     if (stop_.window < 1 || stop_.window > TwistWindow::capacity)
       throw Error("phase '" + name_ + "': stop window must hold 1 to " + std::to_string(TwistWindow::capacity) + " samples");
+    if (!(stop_.blocked_seconds >= 0) || !std::isfinite(stop_.blocked_seconds) || (stop_.blocked_seconds > 0 && !(stop_.blocked_progress > 0)))
+      throw Error("phase '" + name_ + "': the blocked stop needs a time of at least 0 s and a positive progress");
   }
 
   const std::string& name() const override { return name_; }
@@ -135,6 +146,8 @@ class Phase final : public PhaseInterface<N> {
   void start(double time) override {
     start_time_ = time;
     still_since_ = -1;
+    closest_ = std::numeric_limits<double>::infinity();
+    closer_since_ = time;
     measured_.clear();
     commanded_.clear();
   }
@@ -159,6 +172,14 @@ class Phase final : public PhaseInterface<N> {
       if (measured_.passes(stop_.twist_threshold)) return out.end = PhaseEnd::measured_still;
       if (commanded_.passes(stop_.twist_threshold)) return out.end = PhaseEnd::commanded_still;
       still_since_ = -1;
+      if (stop_.blocked_seconds > 0 && std::isfinite(out.goal_distance)) {
+        if (out.goal_distance < closest_ - stop_.blocked_progress) {
+          closest_ = out.goal_distance;
+          closer_since_ = in.time;
+        } else if (in.time - closer_since_ >= stop_.blocked_seconds) {
+          return out.end = PhaseEnd::blocked;
+        }
+      }
     } else if (commanded_.passes(stop_.twist_threshold)) {
       if (still_since_ < 0) still_since_ = in.time;
       if (in.time - still_since_ >= stop_.stall_seconds) return out.end = PhaseEnd::stalled;
@@ -180,6 +201,7 @@ class Phase final : public PhaseInterface<N> {
   typename ControllerType::Output controller_output_;
   double start_time_ = 0;
   double still_since_ = -1;
+  double closest_ = std::numeric_limits<double>::infinity(), closer_since_ = 0;
 };
 
 template <int N, class ControllerType, class Distance>

@@ -168,7 +168,20 @@ inline ContainerModel build_container_model(const Points3& points, double voxel_
   m.cavity = deepest_opening(points, candidates, cell, options.opening_within);
   // It holds something when the water would stand two voxels deep over a tenth of its outline
   // (water over unseen cells counts: a narrow neck seen from the side hides its inside).
-  if (!(m.cavity.volume > 0.2 * voxel_size * m.cavity.footprint))
+  const auto holds = [&](const Cavity& c) { return c.volume > 0.2 * voxel_size * c.footprint; };
+  if (!holds(m.cavity) && options.opening_within.half_angle < std::numbers::pi) {
+    // nothing opens within the cone (a far container seen at a grazing angle): take what the
+    // cloud holds in any direction, and say how far that is from where the opening was expected
+    const Cavity any = deepest_opening(points, candidates, cell);
+    if (holds(any)) {
+      m.cavity = any;
+      const double off = std::acos(std::clamp(any.up.dot(options.opening_within.axis), -1.0, 1.0)) * 180 / std::numbers::pi;
+      m.warnings.push_back("no opening found within " + std::to_string(static_cast<int>(std::lround(options.opening_within.half_angle * 180 / std::numbers::pi))) +
+                           " degrees of the expected direction: the one taken faces " + std::to_string(static_cast<int>(std::lround(off))) +
+                           " degrees from it");
+    }
+  }
+  if (!holds(m.cavity))
     throw Error("the container cloud holds nothing in any orientation: no opening found (is it a container, or a cloud of its outside only?)");
 
   // The rim: the top band along the axis; the band's plane refines the axis once.
@@ -188,7 +201,8 @@ inline ContainerModel build_container_model(const Points3& points, double voxel_
     for (std::size_t k = 0; k < rim.size(); ++k) r.col(static_cast<Eigen::Index>(k)) = points.col(rim[k]);
     Vector3 normal = principal_axes(r).axes.col(2);
     if (normal.dot(up) < 0) normal = -normal;
-    if (normal.dot(up) > std::cos(20.0 * std::numbers::pi / 180) && options.opening_within.admits(normal)) up = normal;
+    if (normal.dot(up) > std::cos(20.0 * std::numbers::pi / 180) && (!options.opening_within.admits(m.cavity.up) || options.opening_within.admits(normal)))
+      up = normal;
   }
   const Vector3 e1 = up.unitOrthogonal(), e2 = up.cross(e1);
   std::vector<Eigen::Vector2d> flat;

@@ -39,7 +39,9 @@ struct ScoopParameters {
   // the turn ends where the material stops it, anywhere along the sweep: the published 1 cm
   // activation (and 3 cm after it) timed out the bundled spoon held 4-6 cm short by the grains
   // in the bowls, its bowl already under them; ending there, it lifts 6
-  control::StopConditions scoop{.twist_threshold = 0.01, .activation_distance = 0.08, .timeout_seconds = 20.0};
+  // in a narrow mug the grains and the wall jostle the bowl so that neither window stays still: a
+  // turn no 2 mm closer for 3 s ends there too (the YCB mug timed out 1.8 cm from its goal)
+  control::StopConditions scoop{.twist_threshold = 0.01, .activation_distance = 0.08, .timeout_seconds = 20.0, .blocked_seconds = 3.0};
   control::StopConditions lift_stop{.twist_threshold = 0.02, .activation_distance = 0.15, .timeout_seconds = 20.0};
 };
 
@@ -52,6 +54,8 @@ struct ScoopScene {
   /// How far below the rim the contents' surface lies (perception::contents_depth; negative:
   /// heaped above the rim); unknown: the bowl goes to the bottom.
   std::optional<double> contents_depth;
+  /// The depth is only a lower bound: neither the bottom nor the contents were seen through the mouth.
+  bool depth_is_lower_bound = false;
 };
 
 /// The most the opening of a bowl `bowl_depth` deep and `head_length` long may tilt while it
@@ -72,7 +76,9 @@ auto make_scoop(const kinematics::Chain& chain, const ToolInHand& tool, const Sc
   if (!(depth >= p.min_depth))
     throw Error("scoop: the container is too shallow (" + std::to_string(scene.depth) + " m deep; the tool's head needs " +
                 std::to_string(p.min_depth + p.bottom_clearance + 0.5 * scene.head_depth) + " m: " + std::to_string(p.min_depth) +
-                " in the material, " + std::to_string(p.bottom_clearance) + " above the bottom, half its own depth)");
+                " in the material, " + std::to_string(p.bottom_clearance) + " above the bottom, half its own depth)" +
+                (scene.depth_is_lower_bound ? "; that depth is only a lower bound: the camera saw neither the bottom nor the contents through the mouth"
+                                            : ""));
   // into the material, not through it: a full container is scooped from its top
   const double insertion = scene.contents_depth ? std::min(depth, std::max(*scene.contents_depth, 0.0) + p.immersion) : depth;
   const double head = head_length(f);

@@ -52,6 +52,8 @@ void add_stop_settings(std::vector<EpisodeSetting>& out, const std::string& pref
                         [stop](EpisodeOptions& o) -> bool& { return stop(o).on_contact; }));
   out.push_back(setting(prefix + ".timeout", "s", "the phase fails after this long",
                         [stop](EpisodeOptions& o) -> double& { return stop(o).timeout_seconds; }, 0.0));
+  out.push_back(setting(prefix + ".blocked_seconds", "s", "0: off; else the phase ends, reached, when near the goal it comes no closer for this long",
+                        [stop](EpisodeOptions& o) -> double& { return stop(o).blocked_seconds; }, 0.0));
 }
 
 template <class TolOf>
