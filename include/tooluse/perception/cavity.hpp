@@ -126,7 +126,7 @@ inline Cavity cavity_along(const Eigen::Ref<const Points3>& points, const Vector
 struct DirectionCone {
   Vector3 axis = Vector3::UnitZ();
   double half_angle = 3.14159265358979323846;
-  bool admits(const Vector3& d) const { return axis.dot(d) >= std::cos(half_angle) - 1e-12; }
+  bool admits(const Vector3& d) const { return axis.dot(d.normalized()) >= std::cos(half_angle) - 1e-12; }
 };
 
 /// The turn in which the cloud holds the most: the best of `candidates` (and their opposites),
