@@ -72,6 +72,7 @@ TEST_CASE("containers: single-view scans from the robot's side", "[perception][c
     CHECK(e.centre < 0.008);
     CHECK(e.edge < 0.010);
     const bool bound = std::any_of(r.warnings.begin(), r.warnings.end(), [](const std::string& w) { return w.find("lower bound") != std::string::npos; });
+    CHECK(r.model.depth_is_lower_bound == bound);
     if (!bound) {
       CHECK(e.depth_ratio < 0.05);
     } else {  // the bottom is hidden behind the near wall or a narrow neck: said so, and a lower bound

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <queue>
 #include <vector>
 
@@ -125,7 +126,7 @@ inline Cavity cavity_along(const Eigen::Ref<const Points3>& points, const Vector
 /// A cone of directions: its unit axis and half-angle (radians). The default admits every direction.
 struct DirectionCone {
   Vector3 axis = Vector3::UnitZ();
-  double half_angle = 3.14159265358979323846;
+  double half_angle = std::numbers::pi;
   bool admits(const Vector3& d) const { return axis.dot(d.normalized()) >= std::cos(half_angle) - 1e-12; }
 };
 
@@ -146,7 +147,7 @@ inline Cavity deepest_opening(const Eigen::Ref<const Points3>& points, const Eig
       const Cavity c = cavity_along(points, d, cell);
       if (c.volume > best.volume) best = c;
     }
-  if (within.half_angle < 3.14159265358979323846) {
+  if (within.half_angle < std::numbers::pi) {
     const Cavity c = cavity_along(points, within.axis, cell);
     if (c.volume > best.volume) best = c;
   }
@@ -155,7 +156,7 @@ inline Cavity deepest_opening(const Eigen::Ref<const Points3>& points, const Eig
     for (int round = 0; moved && round < 4; ++round) {
       moved = false;
       const Vector3 t1 = best.up.unitOrthogonal(), t2 = best.up.cross(t1);
-      const double a = degrees * 3.14159265358979323846 / 180.0;
+      const double a = degrees * std::numbers::pi / 180.0;
       for (const Vector3& t : {t1, Vector3(-t1), t2, Vector3(-t2)}) {
         const Vector3 d = std::cos(a) * best.up + std::sin(a) * t;
         if (!within.admits(d)) continue;

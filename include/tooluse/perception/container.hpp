@@ -47,6 +47,7 @@ struct ContainerModel {
   double depth = 0;            ///< from the rim down to the inner bottom
   Vector3 bottom = Vector3::Zero();  ///< the inner bottom under the aperture centre
   double depth_confidence = 0;
+  bool depth_is_lower_bound = false;  ///< the inner bottom was not seen: `depth` is only a bound from below
   std::optional<superquadric::FitResult> shape;  ///< the superparaboloid fitted to the whole cloud
   std::vector<std::string> warnings;
 };
@@ -201,8 +202,9 @@ inline ContainerModel build_container_model(const Points3& points, double voxel_
     for (std::size_t k = 0; k < rim.size(); ++k) r.col(static_cast<Eigen::Index>(k)) = points.col(rim[k]);
     Vector3 normal = principal_axes(r).axes.col(2);
     if (normal.dot(up) < 0) normal = -normal;
-    if (normal.dot(up) > std::cos(20.0 * std::numbers::pi / 180) && (!options.opening_within.admits(m.cavity.up) || options.opening_within.admits(normal)))
-      up = normal;
+    // an opening found within the cone stays within it (a fallback's opening is refined freely)
+    const bool keep_in_cone = options.opening_within.admits(m.cavity.up);
+    if (normal.dot(up) > std::cos(20.0 * std::numbers::pi / 180) && (!keep_in_cone || options.opening_within.admits(normal))) up = normal;
   }
   const Vector3 e1 = up.unitOrthogonal(), e2 = up.cross(e1);
   std::vector<Eigen::Vector2d> flat;
@@ -309,6 +311,7 @@ inline ContainerModel build_container_model(const Points3& points, double voxel_
     }
     m.depth = std::max(-lowest, m.cavity.max_depth);
     m.depth_confidence = 0.1;
+    m.depth_is_lower_bound = true;
     m.warnings.push_back("the inner bottom is not seen under the aperture: the depth " + std::to_string(m.depth) +
                          " m is only a lower bound (scan from higher above)");
   }
