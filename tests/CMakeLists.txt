@@ -101,10 +101,15 @@ set_tests_properties(headers_compile_alone PROPERTIES LABELS "build" TIMEOUT 900
 message(STATUS "tooluse: header check covers ${header_count} public headers")
 
 # The installed package works for a consumer: install into a staging prefix, then configure,
-# build and run tests/consumer against it.
+# build and run tests/consumer against it, with the system's default compiler as a user's project
+# would have it (g++ on Debian), whatever compiler built the tests.
+find_program(TOOLUSE_CONSUMER_CXX NAMES c++ g++ DOC "the compiler tests/consumer is built with")
+if(NOT TOOLUSE_CONSUMER_CXX)
+  set(TOOLUSE_CONSUMER_CXX ${CMAKE_CXX_COMPILER})
+endif()
 add_test(NAME consumer_find_package
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
-                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer -DCXX=${CMAKE_CXX_COMPILER}
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer -DCXX=${TOOLUSE_CONSUMER_CXX}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
 set_tests_properties(consumer_find_package PROPERTIES LABELS "install" TIMEOUT 900)
 endif()

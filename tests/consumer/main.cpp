@@ -5,6 +5,7 @@
 #include <tooluse/superquadric/sampling.hpp>
 
 int main() {
+  std::printf("consumer built by %s\n", __VERSION__);
   namespace sq = tooluse::superquadric;
   const sq::Superellipsoid<double> box{Eigen::Vector3d(0.03, 0.02, 0.01), 0.4, 0.6};
   const sq::FitResult result = sq::fit(sq::sample_surface(box, 0.002));

@@ -14,7 +14,10 @@ using Eigen::Vector3d;
 namespace {
 tooluse::Points3 random_points(tooluse::Rng& rng, int n, double spread) {
   tooluse::Points3 p(3, n);
-  for (int i = 0; i < n; ++i) p.col(i) = spread * Vector3d(rng.normal(), rng.normal(), rng.normal());
+  for (int i = 0; i < n; ++i) {
+    const double z = rng.normal(), y = rng.normal(), x = rng.normal();  // sequenced: the same points from every compiler
+    p.col(i) = spread * Vector3d(x, y, z);
+  }
   p.col(0) = Vector3d(0.0, 0.3, -0.2);  // on a coordinate plane
   p.col(1) = Vector3d(0.0, 0.0, 0.4);   // on an axis
   return p;

@@ -69,7 +69,8 @@ TEST_CASE("taper and bend invert exactly", "[superquadric][shapes]") {
   const Both both{kBox, {sq::Taper<double>{0.2, 0.1}, sq::Bend<double>{0.8, -1.0}}};
   tooluse::Rng rng(5);
   for (int i = 0; i < 200; ++i) {
-    const Vector3d p(rng.uniform(-0.3, 0.3), rng.uniform(-0.2, 0.2), rng.uniform(-0.5, 0.5));
+    const double z = rng.uniform(-0.5, 0.5), y = rng.uniform(-0.2, 0.2), x = rng.uniform(-0.3, 0.3);  // sequenced draws
+    const Vector3d p(x, y, z);
     CHECK((tapered.to_base(tapered.from_base(p)) - p).norm() < 1e-12);
     CHECK((bent.to_base(bent.from_base(p)) - p).norm() < 1e-12);
     CHECK((bent_back.to_base(bent_back.from_base(p)) - p).norm() < 1e-12);
@@ -89,7 +90,8 @@ TEST_CASE("support point is the farthest surface point along a direction", "[sup
   tooluse::Rng rng(9);
   for (const auto& shape : {kBox, kDiamond, sq::Superellipsoid<double>{Vector3d(1, 2, 3), 1.0, 1.0}}) {
     for (int trial = 0; trial < 20; ++trial) {
-      const Vector3d d = Vector3d(rng.normal(), rng.normal(), rng.normal()).normalized();
+      const double z = rng.normal(), y = rng.normal(), x = rng.normal();  // sequenced draws
+      const Vector3d d = Vector3d(x, y, z).normalized();
       const Vector3d s = shape.support_point(d);
       CHECK(shape.inside_outside(s) == Approx(1.0).epsilon(1e-6));
       double best = -1e9;

@@ -33,9 +33,17 @@ struct RecoveryCase {
 };
 
 /// A uniformly random rotation (normalised Gaussian quaternion).
+/// Components are drawn in sequenced statements, last first: arguments of one call have no
+/// evaluation order, so compilers would otherwise draw different cases from the same seed.
 inline Eigen::Matrix3d random_rotation(Rng& rng) {
-  Eigen::Quaterniond q(rng.normal(), rng.normal(), rng.normal(), rng.normal());
-  return q.normalized().toRotationMatrix();
+  const double z = rng.normal(), y = rng.normal(), x = rng.normal(), w = rng.normal();
+  return Eigen::Quaterniond(w, x, y, z).normalized().toRotationMatrix();
+}
+
+/// Uniform in [lo, hi]^3, drawn last component first (see random_rotation).
+inline Eigen::Vector3d uniform_vector(Rng& rng, double lo, double hi) {
+  const double z = rng.uniform(lo, hi), y = rng.uniform(lo, hi), x = rng.uniform(lo, hi);
+  return {x, y, z};
 }
 
 /// One case of the protocol: e ~ U[0.004, 2.004], a ~ U[0.5, 2.5], random rotation,
@@ -49,9 +57,9 @@ inline RecoveryCase make_recovery_case(RecoveryCondition condition, std::uint64_
   m.kind = ModelKind::superellipsoid;
   m.e1 = rng.uniform(0.004, 2.004);
   m.e2 = rng.uniform(0.004, 2.004);
-  m.scale = Eigen::Vector3d(rng.uniform(0.5, 2.5), rng.uniform(0.5, 2.5), rng.uniform(0.5, 2.5));
+  m.scale = uniform_vector(rng, 0.5, 2.5);
   m.world_T_shape.linear() = random_rotation(rng);
-  m.world_T_shape.translation() = Eigen::Vector3d(rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1));
+  m.world_T_shape.translation() = uniform_vector(rng, -0.1, 0.1);
   const Superellipsoid<double> shape{m.scale, m.e1, m.e2};
   Points3 points = m.world_T_shape * sample_surface(shape, 0.2);
 
