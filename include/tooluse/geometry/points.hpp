@@ -1,6 +1,8 @@
 #pragma once
 // Point sets as 3xN matrices: contiguous, column per point, cheap to view with Eigen::Ref.
 #include <Eigen/Core>
+#include <array>
+#include <cmath>
 #include <vector>
 
 #include "tooluse/core/error.hpp"
@@ -9,6 +11,11 @@ namespace tooluse {
 
 using Points3 = Eigen::Matrix3Xd;
 using Vector3 = Eigen::Vector3d;
+
+/// The cell of a regular grid of spacing `cell` that holds p (a key for hashing points by cell).
+inline std::array<long, 3> grid_cell(const Vector3& p, double cell) {
+  return {std::lround(std::floor(p.x() / cell)), std::lround(std::floor(p.y() / cell)), std::lround(std::floor(p.z() / cell))};
+}
 
 /// Copies a std::vector of points into a 3xN matrix.
 inline Points3 to_points(const std::vector<Vector3>& points) {

@@ -16,6 +16,7 @@
 
 #include "tooluse/core/task.hpp"
 #include "tooluse/geometry/pca.hpp"
+#include "tooluse/geometry/points.hpp"
 #include "tooluse/perception/cavity.hpp"
 #include "tooluse/perception/slicing.hpp"
 #include "tooluse/superquadric/fit.hpp"
@@ -143,9 +144,7 @@ inline ToolModel build_tool_model(const Points3& points, Labels labels, double v
   const double cell = 2.5 * voxel_size;
   std::map<std::array<long, 3>, std::vector<int>> grid;
   for (Eigen::Index i = 0; i < points.cols(); ++i) {
-    const std::array<long, 3> key{static_cast<long>(std::floor(points(0, i) / cell)), static_cast<long>(std::floor(points(1, i) / cell)),
-                                  static_cast<long>(std::floor(points(2, i) / cell))};
-    auto& here = grid[key];
+    auto& here = grid[grid_cell(points.col(i), cell)];
     const int l = model.labels[static_cast<std::size_t>(i)];
     if (std::find(here.begin(), here.end(), l) == here.end()) here.push_back(l);
   }

@@ -157,11 +157,6 @@ struct EpisodeResult {
 };
 
 namespace detail {
-/// The cell of a regular grid of spacing `cell` that holds p.
-inline std::array<long, 3> grid_cell(const Vector3& p, double cell) {
-  return {std::lround(std::floor(p.x() / cell)), std::lround(std::floor(p.y() / cell)), std::lround(std::floor(p.z() / cell))};
-}
-
 /// Convex pieces for a concave tool: the surface, sampled finely, grouped by the cell of a grid
 /// its points fall in, each group a convex piece (thin walls, like a ladle's bowl, stay thin and
 /// open; a blade's two faces share cells and make thin slabs).
