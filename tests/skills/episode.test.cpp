@@ -249,6 +249,42 @@ TEST_CASE("a shallow bowl is turned and lifted no further from level than its de
   CHECK(insert_depth(0.07) == Approx(bottom_limited).margin(1e-12));
 }
 
+TEST_CASE("in a narrow container the turned head stops with its tip clear of the far rim and lifts straight up", "[skills]") {
+  const auto robot = kinematics::parse_urdf(robots::pr2_urdf);
+  const auto chain = kinematics::Chain::build(robot, "base_link", "r_gripper_tool_frame");
+  const skills::ToolInHand held = scanned_in_hand("spoon", Task::scoop);
+  const auto& f = held.features;
+  const double tip_ahead = std::abs((f.tip.value - f.action_centre.value).dot(f.major_axis.value));
+  REQUIRE(tip_ahead > 0.02);
+  skills::ScoopScene scene;
+  scene.rim.centre = Eigen::Vector3d(0.6, -0.2, 0.75);
+  scene.depth = 0.09;
+  scene.head_depth = 0.02;
+  scene.far_direction = Eigen::Vector3d(1, 0, 0);
+  const skills::ScoopParameters p;
+  // how far ahead of the rim centre, along the far direction, a goal puts the bowl and the tip
+  auto ahead = [&](const Eigen::Vector3d& x) { return (x - scene.rim.centre).x(); };
+  auto tip = [&](const skills::Goal& g) { return g.target + tip_ahead * g.goal_R.col(0); };
+
+  // a wide bowl: the published sweep (half of it past the centre) and the lift 4 cm ahead
+  scene.rim.a = scene.rim.b = 0.10;
+  const auto wide = skills::make_scoop<8>(chain, held, scene, p);
+  CHECK(ahead(wide.goals[1].target) == Approx(-0.5 * p.sweep).margin(1e-12));
+  CHECK(ahead(wide.goals[2].target) == Approx(0.5 * p.sweep).margin(1e-12));
+  CHECK(ahead(wide.goals[3].target) == Approx(p.lift.x()).margin(1e-12));
+  CHECK(ahead(tip(wide.goals[2])) < scene.rim.a - p.wall_clearance);
+
+  // a mug-wide rim: the full sweep would put the tip into the far wall
+  scene.rim.a = scene.rim.b = 0.048;
+  REQUIRE(0.5 * p.sweep + tip_ahead > scene.rim.a);
+  const auto narrow = skills::make_scoop<8>(chain, held, scene, p);
+  const auto& turned = narrow.goals[2];
+  CHECK(ahead(tip(turned)) == Approx(scene.rim.a - p.wall_clearance).margin(1e-9));
+  CHECK(ahead(turned.target) > ahead(narrow.goals[1].target));  // the turn still moves forwards
+  CHECK(ahead(narrow.goals[3].target) == Approx(ahead(turned.target)).margin(1e-12));  // and the lift goes straight up
+  CHECK(narrow.goals[3].target.z() == Approx(wide.goals[3].target.z()).margin(1e-12));
+}
+
 TEST_CASE("a skill rehearsed on a perfect arm says which phase is out of reach", "[skills]") {
   const auto robot = kinematics::parse_urdf(robots::pr2_urdf);
   const auto chain = kinematics::Chain::build(robot, "base_link", "r_gripper_tool_frame");

@@ -32,6 +32,7 @@ struct ScoopParameters {
   double lift_pitch = -20.0 * std::numbers::pi / 180;   ///< tip below horizontal while lifting out
   double min_depth = 0.02;         ///< m of insertion below which scooping is refused
   double immersion = 0.03;         ///< m the bowl's centre goes below the contents' surface, when it is seen
+  double wall_clearance = 0.005;   ///< m kept between the turned head's tip and the rim on the far side
   GoalTolerances tolerances{.position = 0.005};
   control::StopConditions above{.twist_threshold = 0.02, .activation_distance = 0.15, .on_contact = true, .timeout_seconds = 30.0};
   // the published 0.03 ends a unit-gain approach 3 cm short, above a shallow material
@@ -93,12 +94,19 @@ auto make_scoop(const kinematics::Chain& chain, const ToolInHand& tool, const Sc
   const double scoop_pitch = std::clamp(p.scoop_pitch, -tilt, tilt), lift_pitch = std::clamp(p.lift_pitch, -tilt, tilt);
   const Matrix3d scoop_R = rotation_from_x_z(std::cos(scoop_pitch) * u + std::sin(scoop_pitch) * up, up);
   const Matrix3d lift_R = rotation_from_x_z(std::cos(lift_pitch) * u + std::sin(lift_pitch) * up, up);
-  // the bowl starts on the near side so that the sweep ends short of the far wall
+  // the bowl starts on the near side so that the sweep ends short of the far wall; in a narrow
+  // container (a mug) the turned head lies almost level, so its centre stops where its tip still
+  // clears the far side, and the lift goes up from there: pushed on to the full sweep, the tip
+  // ran into the far wall and dragged along it on the way up, and the YCB spoon lifted nothing
+  const double tip_ahead = std::abs((f.tip.value - f.action_centre.value).dot(f.major_axis.value));
+  const double turned_reach = 0.5 * aperture - std::cos(scoop_pitch) * tip_ahead - p.wall_clearance;
+  const double sweep_end = std::clamp(turned_reach, -0.5 * p.sweep, 0.5 * p.sweep);  // never backwards
+  const double lift_ahead = sweep_end < 0.5 * p.sweep ? std::max(sweep_end, 0.0) : p.lift.x();
   const Vector3d in = scene.rim.centre - insertion * up - 0.5 * p.sweep * u;
   std::vector<Goal> goals{{"above", scene.rim.centre + p.above_height * up - 0.5 * p.sweep * u, insert_R},
                           {"insert", in, insert_R},
-                          {"scoop", in + p.sweep * u + 0.5 * scene.head_depth * up, scoop_R},
-                          {"lift", scene.rim.centre + p.lift.x() * u + p.lift.y() * up.cross(u) + p.lift.z() * up, lift_R}};
+                          {"scoop", in + (0.5 * p.sweep + sweep_end) * u + 0.5 * scene.head_depth * up, scoop_R},
+                          {"lift", scene.rim.centre + lift_ahead * u + p.lift.y() * up.cross(u) + p.lift.z() * up, lift_R}};
   return goal_skill<N>(chain, tool, tool.link_p(f.action_centre.value), std::move(goals), p.tolerances, "container", p.above,
                        p.insert, p.scoop, p.lift_stop);
 }
