@@ -255,7 +255,9 @@ TEST_CASE("in a narrow container the turned head stops with its tip clear of the
   const skills::ToolInHand held = scanned_in_hand("spoon", Task::scoop);
   const auto& f = held.features;
   const double tip_ahead = std::abs((f.tip.value - f.action_centre.value).dot(f.major_axis.value));
+  const double heel_behind = std::abs((f.action_centre.value - f.heel.value).dot(f.major_axis.value));
   REQUIRE(tip_ahead > 0.02);
+  REQUIRE(heel_behind > 0.02);
   skills::ScoopScene scene;
   scene.rim.centre = Eigen::Vector3d(0.6, -0.2, 0.75);
   scene.depth = 0.09;
@@ -265,6 +267,7 @@ TEST_CASE("in a narrow container the turned head stops with its tip clear of the
   // how far ahead of the rim centre, along the far direction, a goal puts the bowl and the tip
   auto ahead = [&](const Eigen::Vector3d& x) { return (x - scene.rim.centre).x(); };
   auto tip = [&](const skills::Goal& g) { return g.target + tip_ahead * g.goal_R.col(0); };
+  auto heel = [&](const skills::Goal& g) { return g.target - heel_behind * g.goal_R.col(0); };
 
   // a wide bowl: the published sweep (half of it past the centre) and the lift 4 cm ahead
   scene.rim.a = scene.rim.b = 0.10;
@@ -274,15 +277,28 @@ TEST_CASE("in a narrow container the turned head stops with its tip clear of the
   CHECK(ahead(wide.goals[3].target) == Approx(p.lift.x()).margin(1e-12));
   CHECK(ahead(tip(wide.goals[2])) < scene.rim.a - p.wall_clearance);
 
-  // a mug-wide rim: the full sweep would put the tip into the far wall
-  scene.rim.a = scene.rim.b = 0.048;
-  REQUIRE(0.5 * p.sweep + tip_ahead > scene.rim.a);
-  const auto narrow = skills::make_scoop<8>(chain, held, scene, p);
-  const auto& turned = narrow.goals[2];
-  CHECK(ahead(tip(turned)) == Approx(scene.rim.a - p.wall_clearance).margin(1e-9));
-  CHECK(ahead(turned.target) > ahead(narrow.goals[1].target));  // the turn still moves forwards
-  CHECK(ahead(narrow.goals[3].target) == Approx(ahead(turned.target)).margin(1e-12));  // and the lift goes straight up
-  CHECK(narrow.goals[3].target.z() == Approx(wide.goals[3].target.z()).margin(1e-12));
+  // mug-wide rims: the full sweep would put the tip into the far wall, and going in at its start
+  // the heel into the near one
+  for (const double radius : {0.048, 0.045}) {
+    INFO("rim radius " << radius);
+    scene.rim.a = scene.rim.b = radius;
+    REQUIRE(0.5 * p.sweep + tip_ahead > scene.rim.a);
+    const auto narrow = skills::make_scoop<8>(chain, held, scene, p);
+    const auto& inserted = narrow.goals[1];
+    const auto& turned = narrow.goals[2];
+    CHECK(ahead(tip(turned)) == Approx(scene.rim.a - p.wall_clearance).margin(1e-9));
+    CHECK(ahead(heel(inserted)) >= -(scene.rim.a - p.wall_clearance) - 1e-9);
+    CHECK(ahead(tip(inserted)) <= scene.rim.a - p.wall_clearance + 1e-9);
+    CHECK(ahead(turned.target) > ahead(inserted.target));  // the turn still moves forwards
+    CHECK(ahead(narrow.goals[3].target) == Approx(ahead(turned.target)).margin(1e-12));  // and the lift goes straight up
+    CHECK(narrow.goals[3].target.z() == Approx(wide.goals[3].target.z()).margin(1e-12));
+  }
+  // too narrow to leave the head `min_sweep` between the near and the far rim, or to turn it at
+  // all: refused with the numbers
+  for (const double radius : {0.04, 0.5 * tip_ahead}) {
+    scene.rim.a = scene.rim.b = radius;
+    CHECK_THROWS_WITH(skills::make_scoop<8>(chain, held, scene, p), Catch::Contains("too narrow for a head") && Catch::Contains("to sweep"));
+  }
 }
 
 TEST_CASE("a skill rehearsed on a perfect arm says which phase is out of reach", "[skills]") {

@@ -328,6 +328,16 @@ inline ContainerModel build_container_model(const Points3& points, double voxel_
   return m;
 }
 
+/// The most the container's depth can be: from the rim down to the lowest point of its cloud (an
+/// inner bottom lies no lower than the outside seen). The bound that matters when the bottom was
+/// hidden (`depth_is_lower_bound`).
+inline double depth_bound(const ContainerModel& container) {
+  const Vector3 up = container.rim.normal.normalized();
+  double deepest = container.depth;
+  for (Eigen::Index i = 0; i < container.points.cols(); ++i) deepest = std::max(deepest, -up.dot(container.points.col(i) - container.rim.centre));
+  return deepest;
+}
+
 /// How far below the rim the contents' surface lies, from a cloud taken with the contents in
 /// (the container's model and the cloud in one frame): the median height of the points seen
 /// through the middle of the aperture (within `inner_fraction` of the rim's smaller semi-axis),
@@ -341,12 +351,14 @@ inline std::optional<double> contents_depth(const ContainerModel& container, con
   const Rim& r = container.rim;
   const Vector3 up = r.normal.normalized();
   const double reach = inner_fraction * std::min(r.a, r.b);
+  // a hidden bottom gives only a lower bound on the depth: contents may lie below it
+  const double deepest = container.depth_is_lower_bound ? depth_bound(container) : container.depth;
   std::vector<double> heights;
   for (Eigen::Index i = 0; i < cloud.cols(); ++i) {
     const Vector3 d = cloud.col(i) - r.centre;
     const double h = up.dot(d);
     // above the rim only as high as a heap could stand: the arm or a tool over the opening is not contents
-    if ((d - h * up).norm() < reach && h > -(container.depth + 3 * container.voxel_size) && h < r.radius()) heights.push_back(h);
+    if ((d - h * up).norm() < reach && h > -(deepest + 3 * container.voxel_size) && h < r.radius()) heights.push_back(h);
   }
   if (static_cast<int>(heights.size()) < min_points) return std::nullopt;
   return -detail::percentile_of(std::move(heights), 0.5);

@@ -695,7 +695,8 @@ inline EpisodeResult run_episode_here(Task task, const EpisodeObject& tool_objec
       // a mouth that hides the bottom gives only a lower bound; contents seen deeper raise it
       scene.depth = std::max(seen_container->depth, contents_depth.value_or(0.0));
       scene.contents_depth = contents_depth;
-      scene.depth_is_lower_bound = seen_container->depth_is_lower_bound && !contents_depth;
+      scene.depth_is_lower_bound = seen_container->depth_is_lower_bound;
+      if (scene.depth_is_lower_bound) scene.depth_bound = perception::depth_bound(*seen_container);
       scene.head_depth = action_part.extent(2);
       scene.bowl_depth = action_part.cavity.max_depth;
       scene.far_direction = horizontal(scene.rim.centre - Vector3d(0, -0.19, 0));

@@ -32,7 +32,8 @@ struct ScoopParameters {
   double lift_pitch = -20.0 * std::numbers::pi / 180;   ///< tip below horizontal while lifting out
   double min_depth = 0.02;         ///< m of insertion below which scooping is refused
   double immersion = 0.03;         ///< m the bowl's centre goes below the contents' surface, when it is seen
-  double wall_clearance = 0.005;   ///< m kept between the turned head's tip and the rim on the far side
+  double wall_clearance = 0.005;   ///< m kept between the head's ends and the rim
+  double min_sweep = 0.025;        ///< m of sweep a narrow container must leave (the bundled spoon in the bundled mug, 1.9 cm: none lifted)
   GoalTolerances tolerances{.position = 0.005};
   control::StopConditions above{.twist_threshold = 0.02, .activation_distance = 0.15, .on_contact = true, .timeout_seconds = 30.0};
   // the published 0.03 ends a unit-gain approach 3 cm short, above a shallow material
@@ -55,8 +56,12 @@ struct ScoopScene {
   /// How far below the rim the contents' surface lies (perception::contents_depth; negative:
   /// heaped above the rim); unknown: the bowl goes to the bottom.
   std::optional<double> contents_depth;
-  /// The depth is only a lower bound: neither the bottom nor the contents were seen through the mouth.
+  /// The depth is only a lower bound: the bottom was not seen through the mouth.
   bool depth_is_lower_bound = false;
+  /// With a lower-bound depth, the most it can be (perception::depth_bound: down to the lowest
+  /// point seen of the outside); contents seen in such a container are scooped from their surface
+  /// with this as the bottom's limit.
+  std::optional<double> depth_bound;
 };
 
 /// The most the opening of a bowl `bowl_depth` deep and `head_length` long may tilt while it
@@ -73,20 +78,21 @@ auto make_scoop(const kinematics::Chain& chain, const ToolInHand& tool, const Sc
   detail::require_usable(tool.features, Task::scoop);
   detail::check_finite(scene.rim.centre, "scoop: the rim centre");
   const auto& f = tool.features;
-  const double depth = std::min(p.insert_depth, scene.depth - p.bottom_clearance - 0.5 * scene.head_depth);
+  // a hidden bottom with the contents seen: the contents say where to go, the outside how deep it may be
+  const bool bottom_from_bound = scene.depth_is_lower_bound && scene.contents_depth && scene.depth_bound;
+  const double bottom = bottom_from_bound ? std::max(scene.depth, *scene.depth_bound) : scene.depth;
+  const double depth = std::min(p.insert_depth, bottom - p.bottom_clearance - 0.5 * scene.head_depth);
   if (!(depth >= p.min_depth))
     throw Error("scoop: the container is too shallow (" + std::to_string(scene.depth) + " m deep; the tool's head needs " +
                 std::to_string(p.min_depth + p.bottom_clearance + 0.5 * scene.head_depth) + " m: " + std::to_string(p.min_depth) +
                 " in the material, " + std::to_string(p.bottom_clearance) + " above the bottom, half its own depth)" +
-                (scene.depth_is_lower_bound ? "; that depth is only a lower bound: the camera saw neither the bottom nor the contents through the mouth"
-                                            : ""));
+                (scene.depth_is_lower_bound && !scene.contents_depth
+                     ? "; that depth is only a lower bound: the camera saw neither the bottom nor the contents through the mouth"
+                     : ""));
   // into the material, not through it: a full container is scooped from its top
   const double insertion = scene.contents_depth ? std::min(depth, std::max(*scene.contents_depth, 0.0) + p.immersion) : depth;
   const double head = head_length(f);
   const double aperture = 2 * std::min(scene.rim.a, scene.rim.b);
-  if (!(aperture > std::cos(p.insert_pitch) * head + p.sweep))
-    throw Error("scoop: the aperture (" + std::to_string(aperture) + " m) is too narrow for a head " + std::to_string(head) +
-                " m long to sweep " + std::to_string(p.sweep) + " m in");
   const Vector3d u = horizontal(scene.far_direction);
   const Vector3d up = Vector3d::UnitZ();
   const Matrix3d insert_R = rotation_from_x_z(std::cos(p.insert_pitch) * u - std::sin(p.insert_pitch) * up, u);
@@ -94,18 +100,26 @@ auto make_scoop(const kinematics::Chain& chain, const ToolInHand& tool, const Sc
   const double scoop_pitch = std::clamp(p.scoop_pitch, -tilt, tilt), lift_pitch = std::clamp(p.lift_pitch, -tilt, tilt);
   const Matrix3d scoop_R = rotation_from_x_z(std::cos(scoop_pitch) * u + std::sin(scoop_pitch) * up, up);
   const Matrix3d lift_R = rotation_from_x_z(std::cos(lift_pitch) * u + std::sin(lift_pitch) * up, up);
-  // the bowl starts on the near side so that the sweep ends short of the far wall; in a narrow
-  // container (a mug) the turned head lies almost level, so its centre stops where its tip still
-  // clears the far side, and the lift goes up from there: pushed on to the full sweep, the tip
-  // ran into the far wall and dragged along it on the way up, and the YCB spoon lifted nothing
+  // The bowl's centre sweeps from half the sweep behind the rim centre to half of it ahead. In a
+  // narrow container (a mug, a jar's neck) the head must fit: going in tip-down its heel stays
+  // clear of the near rim, and turned almost level its tip stays clear of the far rim, the lift
+  // going straight up from there. Pushed on to the full sweep, the YCB spoon's tip ran into a
+  // mug's far wall and dragged along it on the way up, and it lifted nothing.
   const double tip_ahead = std::abs((f.tip.value - f.action_centre.value).dot(f.major_axis.value));
-  const double turned_reach = 0.5 * aperture - std::cos(scoop_pitch) * tip_ahead - p.wall_clearance;
-  const double sweep_end = std::clamp(turned_reach, -0.5 * p.sweep, 0.5 * p.sweep);  // never backwards
-  const double lift_ahead = sweep_end < 0.5 * p.sweep ? std::max(sweep_end, 0.0) : p.lift.x();
-  const Vector3d in = scene.rim.centre - insertion * up - 0.5 * p.sweep * u;
-  std::vector<Goal> goals{{"above", scene.rim.centre + p.above_height * up - 0.5 * p.sweep * u, insert_R},
+  const double heel_behind = std::abs((f.action_centre.value - f.heel.value).dot(f.major_axis.value));
+  const double room = 0.5 * aperture - p.wall_clearance;  // how far from the rim centre a tip or heel may be
+  const double sweep_start = std::max(-0.5 * p.sweep, -(room - std::cos(p.insert_pitch) * heel_behind));
+  const double sweep_end = std::min(0.5 * p.sweep, room - std::cos(scoop_pitch) * tip_ahead);
+  if (!(sweep_start + std::cos(p.insert_pitch) * tip_ahead <= room) || !(sweep_end - sweep_start >= p.min_sweep))
+    throw Error("scoop: the aperture (" + std::to_string(aperture) + " m) is too narrow for a head " + std::to_string(head) +
+                " m long: going in " + std::to_string(std::lround(p.insert_pitch * 180 / std::numbers::pi)) +
+                " degrees tip-down and turned towards level, " + std::to_string(p.wall_clearance) + " m clear of the rim, it has " +
+                std::to_string(std::max(sweep_end - sweep_start, 0.0)) + " m to sweep (at least " + std::to_string(p.min_sweep) + ")");
+  const double lift_ahead = sweep_end < 0.5 * p.sweep ? sweep_end : p.lift.x();
+  const Vector3d in = scene.rim.centre - insertion * up + sweep_start * u;
+  std::vector<Goal> goals{{"above", scene.rim.centre + p.above_height * up + sweep_start * u, insert_R},
                           {"insert", in, insert_R},
-                          {"scoop", in + (0.5 * p.sweep + sweep_end) * u + 0.5 * scene.head_depth * up, scoop_R},
+                          {"scoop", in + (sweep_end - sweep_start) * u + 0.5 * scene.head_depth * up, scoop_R},
                           {"lift", scene.rim.centre + lift_ahead * u + p.lift.y() * up.cross(u) + p.lift.z() * up, lift_R}};
   return goal_skill<N>(chain, tool, tool.link_p(f.action_centre.value), std::move(goals), p.tolerances, "container", p.above,
                        p.insert, p.scoop, p.lift_stop);

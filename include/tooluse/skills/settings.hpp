@@ -101,7 +101,8 @@ inline const std::vector<EpisodeSetting>& episode_settings() {
     s.push_back(setting("scoop.scoop_pitch", "rad", "tip below horizontal when turned (negative: tip down)", [](EpisodeOptions& o) -> double& { return o.scoop.scoop_pitch; }, -1.6, 1.6));
     s.push_back(setting("scoop.lift_pitch", "rad", "tip below horizontal while lifting out", [](EpisodeOptions& o) -> double& { return o.scoop.lift_pitch; }, -1.6, 1.6));
     s.push_back(setting("scoop.immersion", "m", "how far below the contents' surface the bowl's centre goes", [](EpisodeOptions& o) -> double& { return o.scoop.immersion; }, 0.0, 1.0));
-    s.push_back(setting("scoop.wall_clearance", "m", "kept between the turned head's tip and the rim on the far side (a narrow container shortens the sweep for it)", [](EpisodeOptions& o) -> double& { return o.scoop.wall_clearance; }, 0.0, 0.1));
+    s.push_back(setting("scoop.wall_clearance", "m", "kept between the head's ends and the rim (a narrow container shortens the sweep for it)", [](EpisodeOptions& o) -> double& { return o.scoop.wall_clearance; }, 0.0, 0.1));
+    s.push_back(setting("scoop.min_sweep", "m", "sweep a narrow container must leave the head, or the scoop is refused", [](EpisodeOptions& o) -> double& { return o.scoop.min_sweep; }, 0.0, 1.0));
     s.push_back(setting("scoop.min_depth", "m", "insertion below which scooping is refused", [](EpisodeOptions& o) -> double& { return o.scoop.min_depth; }, 0.0, 1.0));
     detail::add_tolerance_settings(s, "scoop", [](EpisodeOptions& o) -> GoalTolerances& { return o.scoop.tolerances; });
     detail::add_stop_settings(s, "scoop.above", [](EpisodeOptions& o) -> control::StopConditions& { return o.scoop.above; });
