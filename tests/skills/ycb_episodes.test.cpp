@@ -60,6 +60,24 @@ TEST_CASE("YCB: the spoon scoops grains from the YCB bowl, its shallow bowl held
   CHECK(frames > 10);
 }
 
+TEST_CASE("YCB: the bundled spoon scoops grains from the YCB mug, going in and turning clear of its rim", "[skills][sim][assets]") {
+  // The mug's aperture (8.7 cm) leaves the 6.7 cm head less than the full 5 cm sweep: it goes in
+  // with its heel clear of the near rim and turns with its tip clear of the far one.
+  const auto r = skills::run_episode(Task::scoop, skills::kitchen_tool_object("spoon"), ycb("025_mug"));
+  INFO(r.reason);
+  REQUIRE(r.phases.size() == 4);
+  for (const auto& phase : r.phases) {
+    INFO(phase.name << ": " << phase.reason);
+    CHECK(phase.reached);
+  }
+  REQUIRE(r.goals.size() == 4);
+  const double sweep = (r.goals[2].target - r.goals[1].target).head<2>().norm();
+  CHECK(sweep < skills::ScoopParameters{}.sweep);
+  CHECK(sweep >= skills::ScoopParameters{}.min_sweep);
+  CHECK(r.metric.value >= r.metric.threshold);
+  CHECK(r.success);
+}
+
 TEST_CASE("YCB: the pitcher, its scan closed under the rim, is seen upright and scraped into", "[skills][sim][assets]") {
   // The scan's surface closes 1.5-2 cm under the pitcher's rim. Read with no prior, its scanned
   // front half held more lying on its back and the rim came out 12 cm low and sideways; standing
