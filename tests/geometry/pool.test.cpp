@@ -57,6 +57,52 @@ TEST_CASE("a pool lies in the hollow, not at the footprint's centre, and spills 
   CHECK(brim.bottom == Approx(lowest_inside).margin(0.003));
 }
 
+TEST_CASE("with the mesh, a pool fills the hollow under a jar's shoulder; through a hole it adds nothing", "[geometry][pool]") {
+  // a body 4.5 cm in radius and 9 cm high, a shoulder narrowing to a 3 cm neck at 11 cm, the mouth at 13 cm
+  const TriangleMesh jar = tooluse::make_vessel({{0, 0}, {0.045, 0}, {0.045, 0.09}, {0.03, 0.11}, {0.03, 0.13}}, 0.003, 64);
+  const tooluse::HeightMap map = tooluse::height_map(jar, 0.004);
+  const double level = 0.10;  // halfway up the shoulder
+  const double truth = kPi * 0.045 * 0.045 * 0.09 + frustum(0.045, 0.0375, 0.01);
+  const Pool seen = tooluse::pool_up_to(map, level), whole = tooluse::pool_up_to(jar, map, level);
+  // the grid loses up to a cell along every wall: the truth, and the same shape a cell smaller all round
+  const double cell = 0.004;
+  const double truth_less_a_cell = kPi * std::pow(0.045 - cell, 2) * (0.09 - cell) + frustum(0.045 - cell, 0.0375 - cell, 0.01);
+  CHECK(seen.hidden_volume == 0.0);
+  // from above, only the neck's column
+  CHECK(seen.volume <= kPi * 0.03 * 0.03 * level);
+  CHECK(seen.volume >= kPi * std::pow(0.03 - cell, 2) * (level - cell));
+  CHECK(whole.volume <= truth);
+  CHECK(whole.volume >= truth_less_a_cell);
+  CHECK(whole.hidden_volume == Approx(whole.volume - seen.volume).margin(1e-12));
+  CHECK(whole.level == seen.level);
+  CHECK(whole.area == seen.area);  // the surface poured onto is still the one seen
+
+  // nothing overhangs a pot or a bowl: the mesh adds nothing, to the bit
+  for (const TriangleMesh& open : {tooluse::make_vessel({{0, 0}, {0.10, 0}, {0.10, 0.16}}, 0.003, 64),
+                                   tooluse::make_vessel({{0, 0}, {0.05, 0}, {0.08, 0.06}}, 0.004, 64)}) {
+    const tooluse::HeightMap m = tooluse::height_map(open, 0.004);
+    const Pool a = tooluse::pool_up_to(m, 0.04), b = tooluse::pool_up_to(open, m, 0.04);
+    CHECK(b.hidden_volume == 0.0);
+    CHECK(b.volume == a.volume);
+  }
+
+  // a hole through both sides of the body's wall: the flood runs out of it, and only what is
+  // seen from above counts
+  TriangleMesh holed = jar;
+  std::vector<int> kept;
+  for (Eigen::Index f = 0; f < jar.faces.cols(); ++f) {
+    Eigen::Vector3d c = Eigen::Vector3d::Zero();
+    for (int k = 0; k < 3; ++k) c += jar.vertices.col(jar.faces(k, f)) / 3;
+    if (!(c.z() > 0.01 && c.z() < 0.085 && c.x() > 0.04)) kept.push_back(static_cast<int>(f));
+  }
+  REQUIRE(kept.size() < static_cast<std::size_t>(jar.faces.cols()));
+  holed.faces.resize(3, static_cast<Eigen::Index>(kept.size()));
+  for (std::size_t k = 0; k < kept.size(); ++k) holed.faces.col(static_cast<Eigen::Index>(k)) = jar.faces.col(kept[k]);
+  const Pool leaking = tooluse::pool_up_to(holed, tooluse::height_map(holed, 0.004), level);
+  CHECK(leaking.hidden_volume == 0.0);
+  CHECK(leaking.volume == Approx(seen.volume).epsilon(1e-9));
+}
+
 TEST_CASE("a pool refuses what holds nothing and bad input, naming it", "[geometry][pool]") {
   const TriangleMesh slab = tooluse::make_box({0.2, 0.2, 0.02});
   CHECK_THROWS_WITH(tooluse::pool_filled(slab, 0.5), Catch::Contains("holds nothing"));

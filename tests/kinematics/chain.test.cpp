@@ -27,6 +27,18 @@ TEST_CASE("the bundled PR2 has the published torso + arm chains", "[kinematics]"
   kin::ChainData<double, 8> data(right);
   kin::forward_kinematics(right, Eigen::Matrix<double, 8, 1>::Zero(), data);
   CHECK((data.tip.world_p - Eigen::Vector3d(-0.05 + 1.001, -0.188, 0.739675)).norm() < 1e-12);
+  // a chain of fixed joints only is their transform: base_link stands 0.051 m over the footprint,
+  // and the footprint's chain is the base_link's one behind it
+  const kin::Chain footing = kin::Chain::build(pr2(), "base_footprint", "base_link");
+  CHECK(footing.dof() == 0);
+  CHECK((footing.last_T_tip().matrix() - Eigen::Isometry3d(Eigen::Translation3d(0, 0, 0.051)).matrix()).norm() < 1e-15);
+  const kin::Chain from_footprint = kin::Chain::build(pr2(), "base_footprint", "r_gripper_tool_frame");
+  kin::ChainData<double, 8> data_footprint(from_footprint);
+  Eigen::Matrix<double, 8, 1> q;
+  q << 0.2, -0.5, 0.1, -1.4, -1.2, 0.0, -0.6, 0.0;
+  kin::forward_kinematics(right, q, data);
+  kin::forward_kinematics(from_footprint, q, data_footprint);
+  CHECK((data_footprint.tip.world_p - footing.last_T_tip() * data.tip.world_p).norm() < 1e-12);
 }
 
 TEST_CASE("FK and Jacobian agree with KDL on the bundled PR2", "[kinematics][kdl]") {

@@ -2,9 +2,11 @@
 // What a container holds: the region that material poured in at its lowest inner point fills up
 // to a level, found on the mesh's height map seen from above. Used to fill a container to a
 // depth (so many grains) whatever its shape, rather than with one count for every container.
-// Only what is seen from above counts: the hollow under a jar's shoulder is not in the volume.
+// The map alone sees no hollow under a jar's shoulder; given the mesh as well, that hidden part
+// is found by flooding a voxel grid of the mesh's surface from the pool seen from above.
 #include <Eigen/Core>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <limits>
@@ -81,7 +83,8 @@ struct Pool {
   double bottom = 0;   ///< the lowest inner point, where the pouring starts
   double level = 0;    ///< the surface reached (lowered to the spill level when asked higher)
   double spill = 0;    ///< the highest level held without overflowing, to the map's resolution
-  double volume = 0;   ///< m^3 between the inner surface and `level`
+  double volume = 0;   ///< m^3 between the inner surface and `level` (the hidden part included)
+  double hidden_volume = 0;  ///< m^3 of it under an overhang, not seen from above (0 from the map alone)
   double area = 0;     ///< m^2 of the surface at `level`
   Eigen::Vector2d centroid = Eigen::Vector2d::Zero();  ///< of that surface
 };
@@ -107,6 +110,15 @@ inline bool flood(const HeightMap& map, int seed, double level, std::vector<int>
   }
   return true;
 }
+// Where the pour starts: the lowest covered cell in the middle half of the footprint (a handle
+// moves the footprint's centre off the hollow's, but not out of it); -1 if none is covered.
+inline int pool_seed(const HeightMap& map) {
+  int seed = -1;
+  for (int j = map.ny / 4; j <= (3 * map.ny) / 4; ++j)
+    for (int i = map.nx / 4; i <= (3 * map.nx) / 4; ++i)
+      if (map.covered(i, j) && (seed < 0 || map.at(i, j) < map.top[static_cast<std::size_t>(seed)])) seed = j * map.nx + i;
+  return seed;
+}
 }  // namespace detail
 
 /// Material poured onto the height map of a container standing upright, at its lowest point near
@@ -114,12 +126,7 @@ inline bool flood(const HeightMap& map, int seed, double level, std::vector<int>
 /// Throws when nothing can be held (no hollow near the middle).
 inline Pool pool_up_to(const HeightMap& map, double level) {
   const double cell = map.cell;
-  // the seed: the lowest covered cell in the middle half of the footprint (a handle moves the
-  // footprint's centre off the hollow's, but not out of it)
-  int seed = -1;
-  for (int j = map.ny / 4; j <= (3 * map.ny) / 4; ++j)
-    for (int i = map.nx / 4; i <= (3 * map.nx) / 4; ++i)
-      if (map.covered(i, j) && (seed < 0 || map.at(i, j) < map.top[static_cast<std::size_t>(seed)])) seed = j * map.nx + i;
+  const int seed = detail::pool_seed(map);
   if (seed < 0) throw Error("pool: the mesh does not cover the middle of its footprint");
   Pool pool;
   pool.bottom = map.top[static_cast<std::size_t>(seed)];
@@ -145,6 +152,83 @@ inline Pool pool_up_to(const HeightMap& map, double level) {
     pool.centroid += cell_area * map.centre(i, j);
   }
   pool.centroid /= pool.area;
+  return pool;
+}
+
+namespace detail {
+// Voxels (nx by ny by nz, the map's cells in x and y) the mesh's surface passes through or near:
+// each triangle sampled at a third of a cell and every sample thickened by 0.3 cell along each
+// axis, so that a wall thinner than a cell, or a scan's pinhole, still closes the grid.
+inline std::vector<char> surface_voxels(const TriangleMesh& mesh, const HeightMap& map, double z0, int nz) {
+  const double cell = map.cell;
+  const std::size_t nx = static_cast<std::size_t>(map.nx), ny = static_cast<std::size_t>(map.ny);
+  std::vector<char> solid(nx * ny * static_cast<std::size_t>(nz), 0);
+  const Eigen::Vector3d origin(map.origin.x(), map.origin.y(), z0);
+  auto mark = [&](const Eigen::Vector3d& p) {
+    for (int corner = 0; corner < 8; ++corner) {
+      const Eigen::Vector3d q = p + 0.3 * cell * Eigen::Vector3d(corner & 1 ? 1 : -1, corner & 2 ? 1 : -1, corner & 4 ? 1 : -1);
+      const Eigen::Vector3d v = ((q - origin) / cell).array().round();
+      if (v.x() < 0 || v.y() < 0 || v.z() < 0 || v.x() >= map.nx || v.y() >= map.ny || v.z() >= nz) continue;
+      solid[(static_cast<std::size_t>(v.z()) * ny + static_cast<std::size_t>(v.y())) * nx + static_cast<std::size_t>(v.x())] = 1;
+    }
+  };
+  for (Eigen::Index f = 0; f < mesh.faces.cols(); ++f) {
+    const Eigen::Vector3d a = mesh.vertices.col(mesh.faces(0, f)), b = mesh.vertices.col(mesh.faces(1, f)),
+                          c = mesh.vertices.col(mesh.faces(2, f));
+    const double longest = std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
+    const int n = 1 + static_cast<int>(std::ceil(3.0 * longest / cell));
+    for (int i = 0; i <= n; ++i)
+      for (int j = 0; i + j <= n; ++j) mark(a + (b - a) * (static_cast<double>(i) / n) + (c - a) * (static_cast<double>(j) / n));
+  }
+  return solid;
+}
+}  // namespace detail
+
+/// As pool_up_to(map, level), with the part under an overhang (a jar's shoulder) added: the pool
+/// seen from above floods on through a voxel grid of the mesh, and what it reaches more than a
+/// cell below the map's surface is hidden volume. A flood that escapes the mesh's box (through a
+/// hole in a scan) adds nothing: then only what is seen from above counts, as before.
+inline Pool pool_up_to(const TriangleMesh& mesh, const HeightMap& map, double level) {
+  Pool pool = pool_up_to(map, level);
+  const double cell = map.cell;
+  const double z0 = mesh.vertices.row(2).minCoeff();
+  const int nz = static_cast<int>(std::ceil((pool.level - z0) / cell)) + 1;
+  if (nz < 3 || static_cast<double>(map.nx) * map.ny * nz > 3e7) return pool;
+  const std::vector<char> solid = detail::surface_voxels(mesh, map, z0, nz);
+  const std::size_t nx = static_cast<std::size_t>(map.nx), ny = static_cast<std::size_t>(map.ny);
+  auto index = [&](int i, int j, int k) { return (static_cast<std::size_t>(k) * ny + static_cast<std::size_t>(j)) * nx + static_cast<std::size_t>(i); };
+  auto below_level = [&](int k) { return z0 + k * cell < pool.level; };
+  // the seeds: the free voxels over the seen pool's cells, between its floor and its surface
+  std::vector<int> cells;
+  std::vector<char> seen;
+  detail::flood(map, detail::pool_seed(map), pool.level, cells, seen);
+  std::vector<char> reached(solid.size(), 0);
+  std::vector<std::array<int, 3>> frontier;
+  for (const int c : cells) {
+    const int i = c % map.nx, j = c / map.nx;
+    for (int k = 0; k < nz && below_level(k); ++k)
+      if (z0 + k * cell > map.at(i, j) + cell && !solid[index(i, j, k)]) {
+        reached[index(i, j, k)] = 1;
+        frontier.push_back({i, j, k});
+      }
+  }
+  double hidden = 0;
+  for (std::size_t n = 0; n < frontier.size(); ++n) {
+    const auto [i, j, k] = frontier[n];
+    if (z0 + k * cell < map.at(i, j) - cell) hidden += cell * cell * cell;
+    const int di[6] = {1, -1, 0, 0, 0, 0}, dj[6] = {0, 0, 1, -1, 0, 0}, dk[6] = {0, 0, 0, 0, 1, -1};
+    for (int d = 0; d < 6; ++d) {
+      const int a = i + di[d], b = j + dj[d], c = k + dk[d];
+      if (c >= nz || !below_level(c)) continue;
+      if (a <= 0 || b <= 0 || c <= 0 || a >= map.nx - 1 || b >= map.ny - 1) return pool;  // out of the mesh: a hole
+      const std::size_t v = index(a, b, c);
+      if (solid[v] || reached[v]) continue;
+      reached[v] = 1;
+      frontier.push_back({a, b, c});
+    }
+  }
+  pool.hidden_volume = hidden;
+  pool.volume += hidden;
   return pool;
 }
 

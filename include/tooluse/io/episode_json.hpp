@@ -28,7 +28,10 @@ inline nlohmann::json to_json(const skills::EpisodeResult& r) {
   j["goals"] = nlohmann::json::array();
   for (const auto& g : r.goals) j["goals"].push_back({{"phase", g.phase}, {"target", {g.target.x(), g.target.y(), g.target.z()}}});
   j["sim_time_s"] = r.sim_time_s;
-  if (r.task == Task::scoop && r.grains_poured > 0) j["grains_poured"] = r.grains_poured;
+  if (r.task == Task::scoop && r.grains_poured > 0) {
+    j["grains_poured"] = r.grains_poured;
+    j["grains_settled_in"] = r.grains_settled_in;
+  }
   j["wall_time_s"] = r.wall_time_s;
   j["perception_ms"] = r.perception_ms;
   j["warnings"] = r.warnings;

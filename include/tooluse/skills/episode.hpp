@@ -145,6 +145,7 @@ struct EpisodeResult {
   Eigen::Isometry3d world_T_container = Eigen::Isometry3d::Identity();  ///< the container's mesh frame
   double material_radius = 0;          ///< of the grains or block spheres (butter: its half size)
   int grains_poured = 0;               ///< scoop: grains poured into the container
+  int grains_settled_in = 0;           ///< scoop: of those, the grains in it once settled, before the skill
   double base_advance = 0;             ///< m the base stood closer to the table than usual
   bool out_of_reach = false;           ///< refused: the rehearsal found a goal the arm cannot reach
   Vector3d table_top_centre = Vector3d::Zero();
@@ -412,7 +413,7 @@ inline EpisodeResult run_episode_here(Task task, const EpisodeObject& tool_objec
     if (!tool_seen.features.usable) return finish("the tool has no part usable to " + std::string(to_string(task)) + ": " + tool_seen.features.reason);
 
     // -- the container (or the material to cut) on the table, seen from the head ----------------
-    const Eigen::Isometry3d world_T_base = Eigen::Isometry3d(Eigen::Translation3d(0, 0, 0.051));  // base_footprint → base_link
+    static const Eigen::Isometry3d world_T_base = kinematics::Chain::build(robot_model, "base_footprint", "base_link").last_T_tip();
     const Eigen::Isometry3d base_T_world = world_T_base.inverse();
     Eigen::Isometry3d world_T_container = Eigen::Isometry3d::Identity();
     btRigidBody* container_body = nullptr;
@@ -523,7 +524,8 @@ inline EpisodeResult run_episode_here(Task task, const EpisodeObject& tool_objec
       }
       sim::GrainsOptions go = options.grains;
       if (options.grains_fill > 0) {
-        const Pool fill = pool_up_to(map, brim.bottom + options.grains_fill * (brim.spill - brim.bottom));
+        // the hollow under a jar's shoulder counts too, though it is not seen from above
+        const Pool fill = pool_up_to(container_in_world, map, brim.bottom + options.grains_fill * (brim.spill - brim.bottom));
         const double grain_volume = 4.0 / 3.0 * std::numbers::pi * std::pow(go.radius, 3);
         go.count = std::clamp(static_cast<int>(std::lround(0.58 * fill.volume / grain_volume)), 1, options.max_grains);
       }
@@ -554,6 +556,16 @@ inline EpisodeResult run_episode_here(Task task, const EpisodeObject& tool_objec
     for (int s = 0; s < static_cast<int>(settle / world.dt()); ++s) {
       robot.command_velocities(Eigen::VectorXd::Zero(kArmDof));
       world.step();
+    }
+    if (grains) {
+      // what the pour left in the container: inside its footprint's box, not above its top
+      const Vector3d lo = container_in_world.vertices.rowwise().minCoeff(), hi = container_in_world.vertices.rowwise().maxCoeff();
+      result.grains_settled_in = grains->count_where([&](const Vector3d& p) {
+        return p.x() > lo.x() && p.x() < hi.x() && p.y() > lo.y() && p.y() < hi.y() && p.z() < container_top;
+      });
+      if (result.grains_settled_in < grains->count() * 19 / 20)
+        result.warnings.push_back(std::to_string(grains->count() - result.grains_settled_in) + " of the " + std::to_string(grains->count()) +
+                                  " grains poured did not settle in the container");
     }
     // the contents' level, seen from the head once the grains have settled: the scoop goes into
     // the material, wherever it lies, not to a bottom under a full container

@@ -30,7 +30,9 @@ struct ScoopParameters {
   double insert_pitch = 55.0 * std::numbers::pi / 180;  ///< tip below horizontal going in
   double scoop_pitch = -20.0 * std::numbers::pi / 180;  ///< tip below horizontal when turned: the handle clears the rim
   double lift_pitch = -20.0 * std::numbers::pi / 180;   ///< tip below horizontal while lifting out
-  double min_depth = 0.02;         ///< m of insertion below which scooping is refused
+  /// m of insertion below which scooping is refused: the ladle lifted 11 grains from bowl_small
+  /// with 1.35 cm (refused at the earlier 2 cm) and 1 from frying_pan with 1.15 cm
+  double min_depth = 0.0125;
   double immersion = 0.03;         ///< m the bowl's centre goes below the contents' surface, when it is seen
   double wall_clearance = 0.005;   ///< m kept between the head's ends and the rim
   double min_sweep = 0.025;        ///< m of sweep a narrow container must leave (the bundled spoon in the bundled mug, 1.9 cm: none lifted)
@@ -78,19 +80,6 @@ auto make_scoop(const kinematics::Chain& chain, const ToolInHand& tool, const Sc
   detail::require_usable(tool.features, Task::scoop);
   detail::check_finite(scene.rim.centre, "scoop: the rim centre");
   const auto& f = tool.features;
-  // a hidden bottom with the contents seen: the contents say where to go, the outside how deep it may be
-  const bool bottom_from_bound = scene.depth_is_lower_bound && scene.contents_depth && scene.depth_bound;
-  const double bottom = bottom_from_bound ? std::max(scene.depth, *scene.depth_bound) : scene.depth;
-  const double depth = std::min(p.insert_depth, bottom - p.bottom_clearance - 0.5 * scene.head_depth);
-  if (!(depth >= p.min_depth))
-    throw Error("scoop: the container is too shallow (" + std::to_string(scene.depth) + " m deep; the tool's head needs " +
-                std::to_string(p.min_depth + p.bottom_clearance + 0.5 * scene.head_depth) + " m: " + std::to_string(p.min_depth) +
-                " in the material, " + std::to_string(p.bottom_clearance) + " above the bottom, half its own depth)" +
-                (scene.depth_is_lower_bound && !scene.contents_depth
-                     ? "; that depth is only a lower bound: the camera saw neither the bottom nor the contents through the mouth"
-                     : ""));
-  // into the material, not through it: a full container is scooped from its top
-  const double insertion = scene.contents_depth ? std::min(depth, std::max(*scene.contents_depth, 0.0) + p.immersion) : depth;
   const double head = head_length(f);
   const double aperture = 2 * std::min(scene.rim.a, scene.rim.b);
   const Vector3d u = horizontal(scene.far_direction);
@@ -115,6 +104,20 @@ auto make_scoop(const kinematics::Chain& chain, const ToolInHand& tool, const Sc
                 " m long: going in " + std::to_string(std::lround(p.insert_pitch * 180 / std::numbers::pi)) +
                 " degrees tip-down and turned towards level, " + std::to_string(p.wall_clearance) + " m clear of the rim, it has " +
                 std::to_string(std::max(sweep_end - sweep_start, 0.0)) + " m to sweep (at least " + std::to_string(p.min_sweep) + ")");
+  // The depth after the width: a mouth too narrow for the head refuses it however deep. A hidden
+  // bottom with the contents seen: the contents say where to go, the outside how deep it may be.
+  const bool bottom_from_bound = scene.depth_is_lower_bound && scene.contents_depth && scene.depth_bound;
+  const double bottom = bottom_from_bound ? std::max(scene.depth, *scene.depth_bound) : scene.depth;
+  const double depth = std::min(p.insert_depth, bottom - p.bottom_clearance - 0.5 * scene.head_depth);
+  if (!(depth >= p.min_depth))
+    throw Error("scoop: the container is too shallow (" + std::to_string(scene.depth) + " m deep; the tool's head needs " +
+                std::to_string(p.min_depth + p.bottom_clearance + 0.5 * scene.head_depth) + " m: " + std::to_string(p.min_depth) +
+                " in the material, " + std::to_string(p.bottom_clearance) + " above the bottom, half its own depth)" +
+                (scene.depth_is_lower_bound && !scene.contents_depth
+                     ? "; that depth is only a lower bound: the camera saw neither the bottom nor the contents through the mouth"
+                     : ""));
+  // into the material, not through it: a full container is scooped from its top
+  const double insertion = scene.contents_depth ? std::min(depth, std::max(*scene.contents_depth, 0.0) + p.immersion) : depth;
   const double lift_ahead = sweep_end < 0.5 * p.sweep ? sweep_end : p.lift.x();
   const Vector3d in = scene.rim.centre - insertion * up + sweep_start * u;
   std::vector<Goal> goals{{"above", scene.rim.centre + p.above_height * up + sweep_start * u, insert_R},
