@@ -193,7 +193,7 @@ inline Pool pool_up_to(const TriangleMesh& mesh, const HeightMap& map, double le
   const double cell = map.cell;
   const double z0 = mesh.vertices.row(2).minCoeff();
   const int nz = static_cast<int>(std::ceil((pool.level - z0) / cell)) + 1;
-  if (nz < 3 || static_cast<double>(map.nx) * map.ny * nz > 3e7) return pool;
+  if (nz < 3 || static_cast<double>(map.nx) * map.ny * nz > 3e7) return pool;  // too flat to overhang, or a grid too big: as seen
   const std::vector<char> solid = detail::surface_voxels(mesh, map, z0, nz);
   const std::size_t nx = static_cast<std::size_t>(map.nx), ny = static_cast<std::size_t>(map.ny);
   auto index = [&](int i, int j, int k) { return (static_cast<std::size_t>(k) * ny + static_cast<std::size_t>(j)) * nx + static_cast<std::size_t>(i); };
