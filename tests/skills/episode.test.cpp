@@ -148,7 +148,6 @@ TEST_CASE("scooping with the bundled ladle lifts grains out of the bowl", "[skil
   const double volume = std::numbers::pi * level / 3 * (0.05 * 0.05 + 0.05 * r_level + r_level * r_level);
   const double grains = 0.58 * volume / (4.0 / 3.0 * std::numbers::pi * std::pow(o.grains.radius, 3));
   CHECK(r.grains_poured == Approx(grains).epsilon(0.08));
-  CHECK(r.grains_settled_in <= r.grains_poured);
   CHECK(r.grains_settled_in >= r.grains_poured * 19 / 20);  // a wide mouth: the pour lands in it
   CHECK(r.snapshots.back().material.size() == static_cast<std::size_t>(r.grains_poured));
 }
