@@ -28,7 +28,7 @@ tooluse_find_dependencies(core fit perception kinematics sim mesh io)
 # ---------------------------------------------------------------------------------------------
 # The library: header-only INTERFACE targets, one per component, plus the umbrella.
 # Each component names only the dependencies its headers include.
-set(tooluse_components core fit perception kinematics sim mesh io skills)
+set(tooluse_components core fit perception kinematics sim mesh io skills episode)
 add_library(tooluse_core INTERFACE)
 target_include_directories(tooluse_core INTERFACE
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
@@ -51,15 +51,20 @@ target_link_libraries(tooluse_kinematics INTERFACE tooluse_core urdfdom::urdfdom
 add_library(tooluse_sim INTERFACE)
 target_link_libraries(tooluse_sim INTERFACE tooluse_core PkgConfig::BULLET)
 
-# Skills and the episode driver: perception, the kinematic chain and the simulation together.
+# Skills: phases of constraints over the kinematic chain, built from perception's features.
 add_library(tooluse_skills INTERFACE)
-target_link_libraries(tooluse_skills INTERFACE tooluse_perception tooluse_kinematics tooluse_sim)
+target_link_libraries(tooluse_skills INTERFACE tooluse_perception tooluse_kinematics)
 
 add_library(tooluse_mesh INTERFACE)
 target_link_libraries(tooluse_mesh INTERFACE tooluse_core assimp::assimp)
 
 add_library(tooluse_io INTERFACE)
 target_link_libraries(tooluse_io INTERFACE tooluse_core nlohmann_json::nlohmann_json PkgConfig::STB PkgConfig::CAIRO)
+
+# Episodes: the only component that knows skills, perception and the simulation together; its
+# results as JSON and pictures.
+add_library(tooluse_episode INTERFACE)
+target_link_libraries(tooluse_episode INTERFACE tooluse_skills tooluse_sim tooluse_io)
 
 add_library(tooluse_tooluse INTERFACE)
 foreach(c IN LISTS tooluse_components)
@@ -109,7 +114,7 @@ endif()
 # Install: headers, the exported targets, the config with one find_dependency block a component.
 install(DIRECTORY include/tooluse DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS tooluse_tooluse tooluse_core tooluse_fit tooluse_perception tooluse_kinematics
-        tooluse_sim tooluse_mesh tooluse_io tooluse_skills EXPORT tooluseTargets)
+        tooluse_sim tooluse_mesh tooluse_io tooluse_skills tooluse_episode EXPORT tooluseTargets)
 set(tooluse_cmake_dir ${CMAKE_INSTALL_DATADIR}/cmake/tooluse)
 install(EXPORT tooluseTargets NAMESPACE tooluse:: DESTINATION ${tooluse_cmake_dir})
 configure_package_config_file(cmake/tooluseConfig.cmake.in

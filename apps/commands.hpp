@@ -18,9 +18,10 @@ struct TrialsArguments {
 struct ReportArguments {
   std::vector<std::string> inputs;
   std::string picture;
+  bool reasons = false;  ///< also list every trial that did not succeed, with its reason
 };
 
 int run_episode_command(const RunArguments& arguments);
 int run_trials_command(const TrialsArguments& arguments);
 int run_report_command(const ReportArguments& arguments);
-int run_settings_command(const std::string& task);
+int run_settings_command(const std::string& task, bool markdown);

@@ -12,6 +12,7 @@
 #include "tooluse/io/features_json.hpp"
 #include "tooluse/io/features_picture.hpp"
 #include "tooluse/io/fit_json.hpp"
+#include "tooluse/episode/scan.hpp"
 #include "tooluse/perception/pipeline.hpp"
 #include "tooluse/io/picture.hpp"
 #include "tooluse/superquadric/fit.hpp"
@@ -22,20 +23,16 @@ namespace sq = tooluse::superquadric;
 namespace p = tooluse::perception;
 
 namespace {
-tooluse::Points3 scan_of(const tooluse::TriangleMesh& mesh, const Eigen::Vector3d& direction, double distance) {
-  const Eigen::Vector3d centre = 0.5 * (mesh.vertices.rowwise().maxCoeff() + mesh.vertices.rowwise().minCoeff());
-  return tooluse::scan_mesh(mesh, tooluse::look_at(centre + distance * direction.normalized(), centre), tooluse::DepthCamera{}, 1).points;
-}
 
-/// Every bundled tool and container, scanned from one view, perceived, compared with the truth.
+/// Every bundled tool and container, scanned as an episode scans it, perceived, compared with the truth.
 nlohmann::json perception_stage(const std::string& out_dir) {
   nlohmann::json results = nlohmann::json::array();
-  std::printf("\nPerception on the bundled kitchen, one simulated depth view each (errors against the truth, mm):\n");
+  std::printf("\nPerception on the bundled kitchen, scanned as in an episode: a tool on a turntable, a container from the head (errors against the truth, mm):\n");
   std::printf("%-16s %-7s %-8s %7s %7s %7s %8s\n", "tool", "task", "usable", "grasp", "tip", "heel", "ms");
   for (const auto& name : tooluse::kitchen_tool_names()) {
     const auto tool = tooluse::kitchen_tool(name);
     const tooluse::Task task = tool.truth.cut ? tooluse::Task::cut : tool.truth.scoop ? tooluse::Task::scoop : tooluse::Task::scrape;
-    const auto r = p::perceive_tool(scan_of(tool.object.mesh(), Eigen::Vector3d(0.3, -0.4, 1.0), 0.5), task);
+    const auto r = p::perceive_tool(tooluse::ScanPlan{}.scan_tool(tool.object.mesh(), 0), task);
     const auto& f = r.features;
     const double grasp = 1000 * (f.grasp_point.value - tool.truth.grasp_point).norm(), tip = 1000 * (f.tip.value - tool.truth.tip).norm(),
                  heel = 1000 * (f.heel.value - tool.truth.heel).norm();
@@ -48,7 +45,7 @@ nlohmann::json perception_stage(const std::string& out_dir) {
   std::printf("\n%-16s %7s %7s %9s %8s\n", "container", "rim", "radius", "depth", "ms");
   for (const auto& name : tooluse::kitchen_container_names()) {
     const auto c = tooluse::kitchen_container(name);
-    const auto r = p::perceive_container(scan_of(c.object.mesh(), Eigen::Vector3d(-0.64, 0.0, 0.77), 0.7));
+    const auto r = p::perceive_container(tooluse::episode::head_scan(c.object.mesh()));
     const double rim = 1000 * (r.model.rim.centre - c.truth.rim_centre).norm(), radius = 1000 * std::abs(r.model.rim.radius() - c.truth.rim_radius);
     const double depth = 100 * std::abs(r.model.depth - c.truth.depth) / c.truth.depth;
     std::printf("%-16s %7.1f %7.1f %7.1f %% %8.1f%s\n", name.c_str(), rim, radius, depth, r.time_ms,

@@ -13,13 +13,14 @@
 #include "commands.hpp"
 #include "tooluse/geometry/kitchen.hpp"
 #include "tooluse/geometry/mesh_io.hpp"
-#include "tooluse/io/episode_json.hpp"
-#include "tooluse/io/episode_picture.hpp"
+#include "tooluse/episode/episode.hpp"
+#include "tooluse/episode/json.hpp"
+#include "tooluse/episode/picture.hpp"
 #include "tooluse/io/plot.hpp"
 #include "tooluse/perception/cloud_io.hpp"
-#include "tooluse/skills/settings.hpp"
+#include "tooluse/episode/settings.hpp"
 
-namespace sk = tooluse::skills;
+namespace ep = tooluse::episode;
 namespace fs = std::filesystem;
 
 namespace {
@@ -48,11 +49,11 @@ std::string bundled_names(bool tool) {
 }
 
 /// A bundled procedural object by name, or a mesh file (STL, OBJ, PLY, DAE; metres).
-sk::EpisodeObject episode_object(const std::string& source, bool tool, const std::string& cloud) {
-  sk::EpisodeObject o;
+ep::EpisodeObject episode_object(const std::string& source, bool tool, const std::string& cloud) {
+  ep::EpisodeObject o;
   const std::vector<std::string> names = tool ? tooluse::kitchen_tool_names() : tooluse::kitchen_container_names();
   if (std::find(names.begin(), names.end(), source) != names.end()) {
-    o = tool ? sk::kitchen_tool_object(source) : sk::kitchen_container_object(source);
+    o = tool ? ep::kitchen_tool_object(source) : ep::kitchen_container_object(source);
   } else {
     if (!fs::exists(source))
       throw tooluse::Error(std::string(tool ? "tool" : "container") + " '" + source + "' is neither a file nor a bundled " +
@@ -100,13 +101,13 @@ void progress(int done, int total, const std::string& last) {
 
 /// The options with the command line's settings applied, and those settings as JSON (recorded
 /// with every result, so that a results file says what it was made with).
-std::pair<sk::EpisodeOptions, nlohmann::json> episode_options(const std::vector<std::string>& settings) {
-  sk::EpisodeOptions options;
+std::pair<ep::EpisodeOptions, nlohmann::json> episode_options(const std::vector<std::string>& settings) {
+  ep::EpisodeOptions options;
   nlohmann::json applied = nlohmann::json::object();
   for (const auto& s : settings) {
-    sk::set_episode_option(options, s);
+    ep::set_episode_option(options, s);
     const std::string name = s.substr(0, s.find('='));
-    for (const auto& known : sk::episode_settings())
+    for (const auto& known : ep::episode_settings())
       if (known.name == name) applied[name] = known.get(options);
   }
   return {options, applied};
@@ -114,43 +115,52 @@ std::pair<sk::EpisodeOptions, nlohmann::json> episode_options(const std::vector<
 
 }  // namespace
 
-int run_settings_command(const std::string& task) {
-  const sk::EpisodeOptions defaults;
-  std::printf("%-36s %12s  %-10s %s\n", "name", "default", "unit", "meaning");
-  for (const auto& s : sk::episode_settings()) {
+int run_settings_command(const std::string& task, bool markdown) {
+  const ep::EpisodeOptions defaults;
+  auto range = [](const ep::EpisodeSetting& s) {
+    char text[64];
+    std::snprintf(text, sizeof text, "%g to %g", s.min_value, s.max_value);
+    return std::string(s.min_value == -HUGE_VAL && s.max_value == HUGE_VAL ? "any" : text);
+  };
+  if (markdown) std::printf("| name | default | unit | range | meaning |\n|---|---|---|---|---|\n");
+  else std::printf("%-40s %12s  %-10s %-16s %s\n", "name", "default", "unit", "range", "meaning");
+  for (const auto& s : ep::episode_settings()) {
     const std::string group = s.name.substr(0, s.name.find('.'));
-    const bool shared = group == "episode";
+    const bool shared = group == "episode" || group == "perception";
     const bool of_task = group == task || (task == "scoop" && group == "grains") || (task == "cut" && group == "block");
     if (!task.empty() && !shared && !of_task) continue;
-    std::printf("%-36s %12g  %-10s %s\n", s.name.c_str(), s.get(defaults), s.unit.c_str(), s.description.c_str());
+    if (markdown)
+      std::printf("| `%s` | %g | %s | %s | %s |\n", s.name.c_str(), s.get(defaults), s.unit.c_str(), range(s).c_str(), s.description.c_str());
+    else
+      std::printf("%-40s %12g  %-10s %-16s %s\n", s.name.c_str(), s.get(defaults), s.unit.c_str(), range(s).c_str(), s.description.c_str());
   }
   return 0;
 }
 
 int run_episode_command(const RunArguments& a) {
   const tooluse::Task task = tooluse::parse_task(a.task);
-  const auto scene = sk::default_scene(task);
+  const auto scene = ep::default_scene(task);
   const std::string tool = a.tool.empty() ? scene.tool : a.tool;
   const std::string container = a.container.empty() && task != tooluse::Task::cut ? scene.container : a.container;
   auto [options, settings] = episode_options(a.settings);
   options.seed = a.seed;
-  if (!a.replay.empty()) options.replay = tooluse::io::read_trajectory_csv(a.replay);
-  std::optional<sk::EpisodeObject> c;
+  if (!a.replay.empty()) options.replay = tooluse::episode::read_trajectory_csv(a.replay);
+  std::optional<ep::EpisodeObject> c;
   if (task != tooluse::Task::cut) c = episode_object(container, false, a.container_cloud);
-  const sk::EpisodeObject t = episode_object(tool, true, a.tool_cloud);
-  const sk::EpisodeResult r = sk::run_episode(task, t, c, options);
-  nlohmann::json j = tooluse::io::to_json(r);
+  const ep::EpisodeObject t = episode_object(tool, true, a.tool_cloud);
+  const ep::EpisodeResult r = ep::run_episode(task, t, c, options);
+  nlohmann::json j = tooluse::episode::to_json(r);
   if (!settings.empty()) j["settings"] = settings;
   std::vector<std::string> pictures;
   if (!a.out_dir.empty()) {
     fs::create_directories(a.out_dir);
     std::ofstream(fs::path(a.out_dir) / "result.json") << j.dump(2) << '\n';
-    tooluse::io::write_trajectory_csv((fs::path(a.out_dir) / "trajectory.csv").string(), r);
+    tooluse::episode::write_trajectory_csv((fs::path(a.out_dir) / "trajectory.csv").string(), r);
     if (a.pictures) {
-      pictures = tooluse::io::save_phase_pictures(a.out_dir, r, t.mesh, c ? &c->mesh : nullptr);
+      pictures = tooluse::episode::save_phase_pictures(a.out_dir, r, t.mesh, c ? &c->mesh : nullptr);
       if (!r.error_times.empty()) {
         pictures.push_back((fs::path(a.out_dir) / "goal_distance.png").string());
-        tooluse::io::save_error_plot(pictures.back(), r);
+        tooluse::episode::save_error_plot(pictures.back(), r);
       }
     }
   }
@@ -204,11 +214,11 @@ int run_trials_command(const TrialsArguments& a) {
   for (const auto& trial : trials) {
     nlohmann::json line;
     try {
-      std::optional<sk::EpisodeObject> c;
+      std::optional<ep::EpisodeObject> c;
       if (task != tooluse::Task::cut) c = episode_object(trial.container, false, "");
-      sk::EpisodeOptions options = base_options;
+      ep::EpisodeOptions options = base_options;
       options.seed = static_cast<std::uint64_t>(trial.seed);
-      line = tooluse::io::to_json(sk::run_episode(task, episode_object(trial.tool, true, ""), c, options));
+      line = tooluse::episode::to_json(ep::run_episode(task, episode_object(trial.tool, true, ""), c, options));
     } catch (const std::exception& e) {  // a file that does not load is a failed trial, not a failed sweep
       line = {{"task", a.task}, {"tool", object_name(trial.tool)}, {"container", trial.container.empty() ? "block" : object_name(trial.container)},
               {"success", false}, {"reason", e.what()}};
@@ -230,6 +240,7 @@ int run_report_command(const ReportArguments& a) {
   // task → tool → container → (successes, trials)
   std::map<std::string, std::map<std::string, std::map<std::string, std::pair<int, int>>>> table;
   std::map<std::string, std::vector<std::string>> tool_order, container_order;
+  std::map<std::string, std::vector<std::string>> failures;  // task → "tool / container / seed: reason"
   for (const auto& path : a.inputs) {
     std::ifstream in(path);
     if (!in) throw tooluse::Error("cannot read '" + path + "'");
@@ -253,6 +264,10 @@ int run_report_command(const ReportArguments& a) {
       auto& cell = table[task][tool][container];
       cell.first += j["success"].get<bool>();
       cell.second += 1;
+      if (!j["success"].get<bool>()) {
+        const std::string seed = j.contains("seed") ? " (seed " + std::to_string(j["seed"].get<int>()) + ")" : "";
+        failures[task].push_back(tool + " / " + container + seed + ": " + j.value("reason", std::string("no reason given")));
+      }
     }
   }
   if (table.empty()) throw tooluse::Error("no trials in the input");
@@ -299,6 +314,11 @@ int run_report_command(const ReportArguments& a) {
     const std::string png = table.size() == 1 ? picture_base + ".png" : picture_base + "_" + task + ".png";
     tooluse::io::save_png(map, png);
     std::printf("heat map: %s\n\n", png.c_str());
+    if (a.reasons && !failures[task].empty()) {
+      std::printf("Trials that did not succeed:\n\n");
+      for (const auto& f : failures[task]) std::printf("- %s\n", f.c_str());
+      std::printf("\n");
+    }
   }
   return 0;
 }

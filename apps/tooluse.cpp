@@ -8,8 +8,8 @@
 //               [--no-pictures] [--replay TRAJECTORY.csv] [--set NAME=VALUE]...
 //   tooluse trials --task T --tools LIST --containers LIST [--seeds K] [--shard I/N] --out F.jsonl
 //                  [--set NAME=VALUE]...
-//   tooluse settings [--task T]
-//   tooluse report F.jsonl... [--picture HEAT.png]
+//   tooluse settings [--task T] [--markdown]
+//   tooluse report F.jsonl... [--picture HEAT.png] [--reasons]
 // CLOUD is a PLY, PCD or XYZ file in metres, or kitchen:NAME for a bundled procedural object
 // (scanned by the simulated depth camera, or sampled whole with --complete).
 #include <CLI/CLI.hpp>
@@ -26,6 +26,7 @@
 #include "tooluse/geometry/scanner.hpp"
 #include "tooluse/geometry/mesh_io.hpp"
 #include "commands.hpp"
+#include "tooluse/episode/scan.hpp"
 #include "tooluse/io/features_json.hpp"
 #include "tooluse/io/features_picture.hpp"
 #include "tooluse/io/fit_json.hpp"
@@ -81,8 +82,8 @@ int run_fit(const std::string& cloud_path, const std::string& model, bool json, 
   return 0;
 }
 
-/// A file, or kitchen:NAME: the bundled object seen by the depth camera from 0.5 m above and
-/// aside (or sampled whole).
+/// A file, or kitchen:NAME: the bundled object scanned as an episode scans it (a tool on a
+/// turntable, a container from the robot's head on the table), or sampled whole.
 tooluse::Points3 read_cloud(const std::string& source, bool tool, bool complete) {
   const std::string prefix = "kitchen:";
   if (source.rfind(prefix, 0) != 0) return tooluse::load_point_cloud(source);
@@ -90,9 +91,7 @@ tooluse::Points3 read_cloud(const std::string& source, bool tool, bool complete)
   const tooluse::LabelledObject object = tool ? tooluse::kitchen_tool(name).object : tooluse::kitchen_container(name).object;
   const tooluse::TriangleMesh mesh = object.mesh();
   if (complete) return tooluse::sample_surface(mesh, 6000, 1);
-  const Eigen::Vector3d centre = 0.5 * (mesh.vertices.rowwise().maxCoeff() + mesh.vertices.rowwise().minCoeff());
-  const Eigen::Vector3d eye = centre + 0.5 * Eigen::Vector3d(tool ? 0.3 : -0.64, tool ? -0.4 : 0.0, tool ? 1.0 : 0.77).normalized();
-  return tooluse::scan_mesh(mesh, tooluse::look_at(eye, centre), tooluse::DepthCamera{}, 1).points;
+  return tool ? tooluse::ScanPlan{}.scan_tool(mesh, 0) : tooluse::episode::head_scan(mesh);
 }
 
 void print_warnings(const std::vector<std::string>& warnings) {
@@ -208,8 +207,10 @@ int main(int argc, char** argv) {
   trials->add_option("--out", ta.out, "results file, one JSON line per trial (default: standard output)");
   trials->add_option("--set", ta.settings, "NAME=VALUE: change one of every episode's options (tooluse settings lists them)");
 
-  auto* settings = app.add_subcommand("settings", "the options --set can change: name, default value, unit, meaning");
+  auto* settings = app.add_subcommand("settings", "the options --set can change: name, default value, unit, range, meaning");
   std::string settings_task;
+  bool settings_markdown = false;
+  settings->add_flag("--markdown", settings_markdown, "a Markdown table (docs/settings.md is made with it)");
   settings->add_option("--task", settings_task, "only this skill's options and the shared ones")
       ->check(CLI::IsMember({"scrape", "scoop", "cut"}));
 
@@ -217,6 +218,7 @@ int main(int argc, char** argv) {
   ReportArguments rep;
   report->add_option("RESULTS", rep.inputs, "JSON-lines files written by tooluse trials")->required()->check(CLI::ExistingFile);
   report->add_option("--picture", rep.picture, "heat map file (default: the first input's name with .png)");
+  report->add_flag("--reasons", rep.reasons, "also list every trial that did not succeed, with its reason");
 
   auto* features = app.add_subcommand("features", "perceive a tool's or a container's features from its cloud");
   features->require_subcommand(1);
@@ -241,7 +243,7 @@ int main(int argc, char** argv) {
     if (run->parsed()) return run_episode_command(ra);
     if (trials->parsed()) return run_trials_command(ta);
     if (report->parsed()) return run_report_command(rep);
-    if (settings->parsed()) return run_settings_command(settings_task);
+    if (settings->parsed()) return run_settings_command(settings_task, settings_markdown);
     if (fit->parsed()) return run_fit(cloud_path, model, json, surface, seed);
     if (tool->parsed()) return run_tool_features(cloud_path, task, json, picture, complete);
     if (container->parsed()) return run_container_features(cloud_path, query, json, picture, complete);

@@ -23,4 +23,4 @@ add_executable(bench_perception perception.bench.cpp)
 target_link_libraries(bench_perception PRIVATE tooluse::perception tooluse::mesh benchmark::benchmark tooluse_build_flags)
 
 add_executable(bench_episode episode.bench.cpp)
-target_link_libraries(bench_episode PRIVATE tooluse::skills benchmark::benchmark tooluse_build_flags)
+target_link_libraries(bench_episode PRIVATE tooluse::episode benchmark::benchmark tooluse_build_flags)

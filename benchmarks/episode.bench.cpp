@@ -6,21 +6,21 @@
 // the wrong thing, so a failure is reported as an error).
 #include <benchmark/benchmark.h>
 
-#include "tooluse/skills/episode.hpp"
+#include "tooluse/episode/episode.hpp"
 
 namespace {
-namespace sk = tooluse::skills;
+namespace ep = tooluse::episode;
 using tooluse::Task;
 
 void run_default_scene(benchmark::State& state, Task task) {
-  const sk::DefaultScene scene = sk::default_scene(task);
-  const sk::EpisodeObject tool = sk::kitchen_tool_object(scene.tool);
-  std::optional<sk::EpisodeObject> container;
-  if (task != Task::cut) container = sk::kitchen_container_object(scene.container);
+  const ep::DefaultScene scene = ep::default_scene(task);
+  const ep::EpisodeObject tool = ep::kitchen_tool_object(scene.tool);
+  std::optional<ep::EpisodeObject> container;
+  if (task != Task::cut) container = ep::kitchen_container_object(scene.container);
   double simulated = 0, wall = 0, perception_ms = 0;
   int episodes = 0;
   for (auto _ : state) {
-    const sk::EpisodeResult r = sk::run_episode(task, tool, container);
+    const ep::EpisodeResult r = ep::run_episode(task, tool, container);
     if (!r.success) {
       state.SkipWithError(("the episode failed: " + r.reason).c_str());
       return;

@@ -4,15 +4,16 @@
 // runs it at 100 Hz until the butter's own verdict: is it inside the bowl?
 #include <cstdio>
 
-#include "tooluse/io/episode_json.hpp"
-#include "tooluse/io/episode_picture.hpp"
+#include "tooluse/episode/episode.hpp"
+#include "tooluse/episode/json.hpp"
+#include "tooluse/episode/picture.hpp"
 
-namespace sk = tooluse::skills;
+namespace ep = tooluse::episode;
 
 int main() {
-  const sk::EpisodeObject spatula = sk::kitchen_tool_object("spatula_flat");
-  const sk::EpisodeObject bowl = sk::kitchen_container_object("bowl");
-  const sk::EpisodeResult r = sk::run_episode(tooluse::Task::scrape, spatula, bowl);
+  const ep::EpisodeObject spatula = ep::kitchen_tool_object("spatula_flat");
+  const ep::EpisodeObject bowl = ep::kitchen_container_object("bowl");
+  const ep::EpisodeResult r = ep::run_episode(tooluse::Task::scrape, spatula, bowl);
 
   const auto& rim = r.container_model->rim;
   std::printf("perceived: heel %.3f %.3f %.3f (tool frame); rim centre %.3f %.3f %.3f, radius %.3f m\n", r.tool_features.heel.value.x(),
@@ -21,9 +22,9 @@ int main() {
     std::printf("  %-13s %5.2f s to %5.2f s: %s\n", p.name.c_str(), p.start_time, p.end_time, p.reason.c_str());
   std::printf("scrape: %s (%s)\n", r.success ? "SUCCESS" : "FAILURE", r.reason.c_str());
 
-  const auto pictures = tooluse::io::save_phase_pictures("05_scrape", r, spatula.mesh, &bowl.mesh);
-  tooluse::io::save_error_plot("05_scrape/goal_distance.png", r);
-  tooluse::io::write_trajectory_csv("05_scrape/trajectory.csv", r);
+  const auto pictures = tooluse::episode::save_phase_pictures("05_scrape", r, spatula.mesh, &bowl.mesh);
+  tooluse::episode::save_error_plot("05_scrape/goal_distance.png", r);
+  tooluse::episode::write_trajectory_csv("05_scrape/trajectory.csv", r);
   std::printf("pictures: 05_scrape/ (%zu scenes and goal_distance.png), trajectory: 05_scrape/trajectory.csv\n", pictures.size());
   return r.success ? 0 : 3;
 }

@@ -6,26 +6,27 @@
 // blade's back end clears the block. A spatula has no blade, and the result says so.
 #include <cstdio>
 
-#include "tooluse/io/episode_json.hpp"
-#include "tooluse/io/episode_picture.hpp"
+#include "tooluse/episode/episode.hpp"
+#include "tooluse/episode/json.hpp"
+#include "tooluse/episode/picture.hpp"
 
-namespace sk = tooluse::skills;
+namespace ep = tooluse::episode;
 
 int main() {
   int successes = 0;
   for (const char* name : {"chef_knife", "table_knife"}) {
-    const sk::EpisodeObject knife = sk::kitchen_tool_object(name);
-    const sk::EpisodeResult r = sk::run_episode(tooluse::Task::cut, knife, std::nullopt);
+    const ep::EpisodeObject knife = ep::kitchen_tool_object(name);
+    const ep::EpisodeResult r = ep::run_episode(tooluse::Task::cut, knife, std::nullopt);
     const auto& f = r.tool_features;
     std::printf("%s: blade from %.3f m along the tool, edge to the tip %.3f m; %s (%s)\n", name, f.blade_point.value.x(),
                 (f.tip.value - f.blade_point.value).dot(f.blade_direction.value), r.success ? "SUCCESS" : "FAILURE", r.reason.c_str());
     const std::string dir = std::string("07_cut_") + name;
-    tooluse::io::save_phase_pictures(dir, r, knife.mesh);
-    tooluse::io::save_error_plot(dir + "/goal_distance.png", r);
+    tooluse::episode::save_phase_pictures(dir, r, knife.mesh);
+    tooluse::episode::save_error_plot(dir + "/goal_distance.png", r);
     std::printf("  pictures: %s/\n", dir.c_str());
     successes += r.success;
   }
-  const sk::EpisodeResult refused = sk::run_episode(tooluse::Task::cut, sk::kitchen_tool_object("spatula_flat"), std::nullopt);
+  const ep::EpisodeResult refused = ep::run_episode(tooluse::Task::cut, ep::kitchen_tool_object("spatula_flat"), std::nullopt);
   std::printf("spatula_flat: %s (%s)\n", refused.success ? "SUCCESS" : "FAILURE", refused.reason.c_str());
   const bool explained = !refused.success && refused.reason.find("no part usable to cut") != std::string::npos;
   return successes == 2 && explained ? 0 : 3;

@@ -17,7 +17,7 @@ test_build="${TOOLUSE_TEST_BUILD_DIR:-$root/build-test}"
 jobs="${TOOLUSE_JOBS:-2}"
 
 packages=(
-  build-essential cmake pkg-config lld
+  build-essential cmake ninja-build pkg-config lld
   clang libclang-rt-14-dev   # the test build's compiler and its sanitizer runtimes
   libeigen3-dev libceres-dev liburdfdom-dev liburdfdom-headers-dev
   libpcl-dev libbullet-dev libbullet-extras-dev
@@ -43,7 +43,10 @@ install_deps() {
 
 configure() {  # configure DIR BUILD_TYPE [extra cmake args...]
   local dir="$1" type="$2"; shift 2
-  cmake -S "$root" -B "$dir" -DCMAKE_BUILD_TYPE="$type" \
+  # Ninja builds every target of a build in parallel (make ran the demo's programs one by one);
+  # a folder configured with another generator is configured anew.
+  if [ -f "$dir/CMakeCache.txt" ] && ! grep -q '^CMAKE_GENERATOR:INTERNAL=Ninja$' "$dir/CMakeCache.txt"; then rm -rf "$dir"; fi
+  cmake -S "$root" -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE="$type" \
     ${TOOLUSE_ASSETS_DIR:+-DTOOLUSE_ASSETS_DIR="$TOOLUSE_ASSETS_DIR"} "$@" >/dev/null
 }
 
@@ -59,14 +62,14 @@ case "$cmd" in
     install_deps ;;
   demo)
     # The numbered examples in order (fit, controller, tool and container features, then scrape,
-    # scoop and cut on the simulated PR2), then the demo's tables; everything lands in --out.
+    # scoop and cut on the simulated PR2, and a pour written outside the library), then the demo's tables; everything lands in --out.
     out="tooluse-demo"
     while [ $# -gt 0 ]; do
       case "$1" in --out) out="$2"; shift 2 ;; *) echo "usage: scripts/setup.sh demo [--out DIR]" >&2; exit 2 ;; esac
     done
     install_deps
     configure "$build" Release -DTOOLUSE_BUILD_TESTS=OFF -DTOOLUSE_BUILD_BENCHMARKS=OFF
-    examples=(01_fit_superquadric 02_reach_with_the_controller 03_tool_features 04_container_features 05_scrape 06_scoop 07_cut)
+    examples=(01_fit_superquadric 02_reach_with_the_controller 03_tool_features 04_container_features 05_scrape 06_scoop 07_cut 08_pour)
     cmake --build "$build" -j"$jobs" --target tooluse_demo "${examples[@]}"
     mkdir -p "$out"
     out="$(cd "$out" && pwd)"
@@ -77,7 +80,7 @@ case "$cmd" in
     done
     echo; echo "== the demo's tables"
     "$build/apps/tooluse_demo" --out "$out" || status=1
-    echo; echo "tooluse: pictures and results are in $out (05_scrape/, 06_scoop/, 07_cut_*/: a picture at the end of"
+    echo; echo "tooluse: pictures and results are in $out (05_scrape/, 06_scoop/, 07_cut_*/, 08_pour/: a picture at the end of"
     echo "         every phase and goal_distance.png; fit_*.png, tool_*.png, container_*.png: fits and features)"
     exit $status ;;
   test)

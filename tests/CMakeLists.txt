@@ -29,13 +29,13 @@ tooluse_add_test(NAME test_superquadric_fit SOURCES superquadric/fit.test.cpp LI
 tooluse_add_test(NAME test_superquadric_recovery SOURCES superquadric/recovery.test.cpp LINK tooluse::fit)
 tooluse_add_test(NAME test_io SOURCES io/picture.test.cpp io/fit_json.test.cpp LINK tooluse::io tooluse::fit)
 tooluse_add_test(NAME test_perception_io SOURCES perception/cloud_io.test.cpp LINK tooluse::perception)
-tooluse_add_test(NAME test_perception_geometry SOURCES perception/geometry.test.cpp LINK tooluse::core)
+tooluse_add_test(NAME test_perception_geometry SOURCES perception/geometry.test.cpp perception/block.test.cpp LINK tooluse::core)
 tooluse_add_test(NAME test_perception_tools SOURCES perception/tool_features.test.cpp LINK tooluse::perception)
 tooluse_add_test(NAME test_perception_containers SOURCES perception/container_features.test.cpp LINK tooluse::perception)
 tooluse_add_test(NAME test_perception_assets SOURCES perception/ycb.test.cpp LINK tooluse::perception tooluse::mesh ASSETS)
-tooluse_add_test(NAME test_skills SOURCES skills/episode.test.cpp skills/outputs.test.cpp LINK tooluse::skills tooluse::io)
-if(NOT TOOLUSE_SANITIZE)  # test_skills covers the same code under the sanitizers; these add heavier meshes
-  tooluse_add_test(NAME test_skills_assets SOURCES skills/ycb_episodes.test.cpp LINK tooluse::skills tooluse::mesh ASSETS)
+tooluse_add_test(NAME test_episode SOURCES episode/episode.test.cpp episode/outputs.test.cpp episode/robot.test.cpp LINK tooluse::episode)
+if(NOT TOOLUSE_SANITIZE)  # test_episode covers the same code under the sanitizers; these add heavier meshes
+  tooluse_add_test(NAME test_episode_assets SOURCES episode/ycb_episodes.test.cpp episode/real_pr2_setup.test.cpp LINK tooluse::episode tooluse::mesh ASSETS)
 endif()
 
 # Kinematics against KDL (a test-only oracle) and the expression language against finite
@@ -63,6 +63,18 @@ add_test(NAME expr_misuse_is_explained
          COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target tooluse_expr_misuse)
 set_tests_properties(expr_misuse_is_explained PROPERTIES LABELS "build" TIMEOUT 600
   PASS_REGULAR_EXPRESSION "adds two expressions with the same number of rows")
+# A task type missing a required member is refused at compile time by the EpisodeTask concept.
+add_executable(tooluse_task_misuse EXCLUDE_FROM_ALL episode/misuse/incomplete_task.cpp)
+target_link_libraries(tooluse_task_misuse PRIVATE tooluse::episode)
+add_test(NAME incomplete_task_is_refused
+         COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target tooluse_task_misuse)
+set_tests_properties(incomplete_task_is_refused PROPERTIES LABELS "build" TIMEOUT 600 PASS_REGULAR_EXPRESSION "EpisodeTask<")
+endif()
+
+# A task written outside the library runs end to end and succeeds by its own metric.
+if(TARGET 08_pour)
+  add_test(NAME example_pour_succeeds COMMAND 08_pour WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(example_pour_succeeds PROPERTIES TIMEOUT 900)
 endif()
 
 # The command-line program, run as a user runs it.
@@ -82,23 +94,62 @@ if(TARGET tooluse_cli)
 endif()
 
 if(NOT TOOLUSE_SANITIZE)
-# Every public header compiles on its own: one generated translation unit per header.
+# Every public header compiles on its own against its own component's target only (so that a
+# dependency its component does not name shows): one generated translation unit per header, one
+# object library per component.
 file(GLOB_RECURSE tooluse_public_headers RELATIVE "${PROJECT_SOURCE_DIR}/include"
      CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/include/tooluse/*.hpp")
-set(header_sources "")
+function(tooluse_header_component header out)
+  if(header MATCHES "^tooluse/episode/")
+    set(c episode)
+  elseif(header MATCHES "^tooluse/skills/")
+    set(c skills)
+  elseif(header MATCHES "^tooluse/sim/")
+    set(c sim)
+  elseif(header MATCHES "^tooluse/perception/")
+    set(c perception)
+  elseif(header MATCHES "^tooluse/io/features_")
+    set(c io_perception)  # perception's features as JSON and pictures: io and perception together
+  elseif(header MATCHES "^tooluse/io/")
+    set(c io)
+  elseif(header MATCHES "^tooluse/kinematics/")
+    set(c kinematics)
+  elseif(header STREQUAL "tooluse/superquadric/fit.hpp")
+    set(c fit)
+  elseif(header STREQUAL "tooluse/geometry/mesh_io.hpp")
+    set(c mesh)
+  else()
+    set(c core)
+  endif()
+  set(${out} ${c} PARENT_SCOPE)
+endfunction()
+set(header_groups "")
 foreach(header IN LISTS tooluse_public_headers)
   string(MAKE_C_IDENTIFIER "${header}" id)
   set(tu "${CMAKE_CURRENT_BINARY_DIR}/headers/${id}.cpp")
   file(CONFIGURE OUTPUT "${tu}" CONTENT "#include <${header}>\n#include <${header}>  // and twice: include guards\n")
-  list(APPEND header_sources "${tu}")
+  tooluse_header_component("${header}" group)
+  list(APPEND header_sources_${group} "${tu}")
+  list(APPEND header_groups ${group})
 endforeach()
-add_library(tooluse_header_check OBJECT ${header_sources})
-target_link_libraries(tooluse_header_check PRIVATE tooluse::tooluse tooluse_build_flags)
+list(REMOVE_DUPLICATES header_groups)
+set(header_check_targets "")
+foreach(group IN LISTS header_groups)
+  add_library(tooluse_header_check_${group} OBJECT ${header_sources_${group}})
+  if(group STREQUAL "io_perception")
+    target_link_libraries(tooluse_header_check_${group} PRIVATE tooluse::io tooluse::perception tooluse_build_flags)
+  else()
+    target_link_libraries(tooluse_header_check_${group} PRIVATE tooluse::${group} tooluse_build_flags)
+  endif()
+  list(APPEND header_check_targets tooluse_header_check_${group})
+endforeach()
+add_custom_target(tooluse_header_check)
+add_dependencies(tooluse_header_check ${header_check_targets})
 list(LENGTH tooluse_public_headers header_count)
 add_test(NAME headers_compile_alone
          COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target tooluse_header_check)
 set_tests_properties(headers_compile_alone PROPERTIES LABELS "build" TIMEOUT 900)
-message(STATUS "tooluse: header check covers ${header_count} public headers")
+message(STATUS "tooluse: header check covers ${header_count} public headers, each against its component")
 
 # The installed package works for a consumer: install into a staging prefix, then configure,
 # build and run tests/consumer against it, with the system's default compiler as a user's project

@@ -127,4 +127,33 @@ inline Scan scan_mesh(const TriangleMesh& mesh, const std::vector<Eigen::Isometr
   return all;
 }
 
+/// How the episode's objects are scanned, the same for `tooluse run`, `tooluse features` and
+/// the demo: the tool alone on a turntable, the scene on the table from the robot's head.
+struct ScanPlan {
+  DepthCamera camera{};
+  double turntable_range = 0.5;  ///< m from the tool's box centre to the camera
+  /// The head's views: the camera link's origin plus each of these (world frame), looking at the
+  /// container; a second view from the side sees behind a tall rim.
+  std::vector<Vector3> head_offsets{Vector3::Zero(), Vector3(0, -0.25, 0)};
+
+  /// Six views around the box centre of `mesh`, alternately from below and above.
+  std::vector<Eigen::Isometry3d> turntable(const TriangleMesh& mesh) const {
+    const Vector3 centre = 0.5 * (mesh.vertices.rowwise().minCoeff() + mesh.vertices.rowwise().maxCoeff());
+    std::vector<Eigen::Isometry3d> views;
+    for (int k = 0; k < 6; ++k) {
+      const double a = 2 * std::numbers::pi * k / 6, e = (k % 2 ? 0.6 : -0.4);
+      const Vector3 eye = centre + turntable_range * Vector3(std::cos(a) * std::cos(e), std::sin(a) * std::cos(e), std::sin(e));
+      views.push_back(look_at(eye, centre, std::abs(std::sin(e)) > 0.99 ? Vector3::UnitX() : Vector3::UnitZ()));
+    }
+    return views;
+  }
+  std::vector<Eigen::Isometry3d> head(const Vector3& eye, const Vector3& target) const {
+    std::vector<Eigen::Isometry3d> views;
+    for (const Vector3& offset : head_offsets) views.push_back(look_at(eye + offset, target));
+    return views;
+  }
+  /// A tool's cloud as the episode sees it, in the mesh's frame.
+  Points3 scan_tool(const TriangleMesh& mesh, std::uint64_t seed) const { return scan_mesh(mesh, turntable(mesh), camera, seed).points; }
+};
+
 }  // namespace tooluse

@@ -19,6 +19,7 @@ struct Metric {
   double value = 0;
   double threshold = 0;
   bool success = false;
+  bool at_most = false;  ///< the value must stay at or below the threshold (else reach it)
 };
 
 struct ButterOptions {
@@ -210,7 +211,7 @@ class CuttableBlock {
       left += glue_[static_cast<std::size_t>(k)].constraint->isEnabled() ? 1 : 0;
     }
     const bool ok = left == 0 && groups() >= 2;
-    return {"glue joints left across the cut", static_cast<double>(left), 0.0, ok};
+    return {"glue joints left across the cut", static_cast<double>(left), 0.0, ok, true};
   }
   /// The same, for the joints across the plane where the spheres are now.
   Metric cut(const Eigen::Vector3d& plane_point, const Eigen::Vector3d& plane_normal) const {

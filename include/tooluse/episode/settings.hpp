@@ -10,9 +10,9 @@
 #include <vector>
 
 #include "tooluse/core/error.hpp"
-#include "tooluse/skills/episode.hpp"
+#include "tooluse/episode/scene.hpp"
 
-namespace tooluse::skills {
+namespace tooluse::episode {
 
 /// One named option: how to read and write it, what it is.
 struct EpisodeSetting {
@@ -73,7 +73,8 @@ inline const std::vector<EpisodeSetting>& episode_settings() {
     s.push_back(setting("episode.max_sim_time", "s", "the whole skill at most", [](EpisodeOptions& o) -> double& { return o.max_sim_seconds; }, 0.0));
     s.push_back(setting("episode.settle_time", "s", "stillness after the skill, before the verdict", [](EpisodeOptions& o) -> double& { return o.settle_seconds; }, 0.0));
     s.push_back(setting("episode.record_rate", "Hz", "rows per second of the trajectory CSV", [](EpisodeOptions& o) -> double& { return o.record_rate; }, 1.0, 10000.0));
-    s.push_back(setting("episode.tool_collision_cell", "m", "grid cell splitting the tool's mesh into convex pieces", [](EpisodeOptions& o) -> double& { return o.tool_collision_cell; }, 0.002, 1.0));
+    s.push_back(setting("episode.tool_collision_cell", "m", "grid cell splitting the tool's mesh into convex pieces", [](EpisodeOptions& o) -> double& { return o.tool_collision_cell; }, 0.002, 0.05));
+    s.push_back(setting("episode.tool_mass", "kg", "of the held tool in the simulation", [](EpisodeOptions& o) -> double& { return o.tool_mass; }, 0.001, 5.0));
     s.push_back(setting("episode.container_triangle_budget", "count", "triangles of the container's collision mesh at most", [](EpisodeOptions& o) -> int& { return o.container_triangle_budget; }, 12, 1e7));
 
     s.push_back(setting("episode.container_x", "m", "where the container stands: from the table's centre, away from the robot", [](EpisodeOptions& o) -> double& { return o.container_offset.x(); }, -0.5, 0.5));
@@ -87,7 +88,7 @@ inline const std::vector<EpisodeSetting>& episode_settings() {
     s.push_back(setting("scrape.drag_beyond", "m", "how far past the rim the drag carries the action centre", [](EpisodeOptions& o) -> double& { return o.scrape.drag_beyond; }, 0.0, 2.0));
     s.push_back(setting("scrape.tilt", "rad", "tip below heel, so the face meets the rim first", [](EpisodeOptions& o) -> double& { return o.scrape.tilt; }, -1.5, 1.5));
     s.push_back(setting("scrape.flat_tilt", "rad", "the tilt when the tilted head would not fit the aperture", [](EpisodeOptions& o) -> double& { return o.scrape.flat_tilt; }, -1.5, 1.5));
-    detail::add_tolerance_settings(s, "scrape", [](EpisodeOptions& o) -> GoalTolerances& { return o.scrape.tolerances; });
+    detail::add_tolerance_settings(s, "scrape", [](EpisodeOptions& o) -> skills::GoalTolerances& { return o.scrape.tolerances; });
     detail::add_stop_settings(s, "scrape.stop", [](EpisodeOptions& o) -> control::StopConditions& { return o.scrape.stop; });
 
     s.push_back(setting("scoop.above_height", "m", "above the aperture centre", [](EpisodeOptions& o) -> double& { return o.scoop.above_height; }, 0.0, 2.0));
@@ -104,7 +105,7 @@ inline const std::vector<EpisodeSetting>& episode_settings() {
     s.push_back(setting("scoop.wall_clearance", "m", "kept between the head's ends and the rim (a narrow container shortens the sweep for it)", [](EpisodeOptions& o) -> double& { return o.scoop.wall_clearance; }, 0.0, 0.1));
     s.push_back(setting("scoop.min_sweep", "m", "sweep a narrow container must leave the head, or the scoop is refused", [](EpisodeOptions& o) -> double& { return o.scoop.min_sweep; }, 0.0, 1.0));
     s.push_back(setting("scoop.min_depth", "m", "insertion below which scooping is refused", [](EpisodeOptions& o) -> double& { return o.scoop.min_depth; }, 0.0, 1.0));
-    detail::add_tolerance_settings(s, "scoop", [](EpisodeOptions& o) -> GoalTolerances& { return o.scoop.tolerances; });
+    detail::add_tolerance_settings(s, "scoop", [](EpisodeOptions& o) -> skills::GoalTolerances& { return o.scoop.tolerances; });
     detail::add_stop_settings(s, "scoop.above", [](EpisodeOptions& o) -> control::StopConditions& { return o.scoop.above; });
     detail::add_stop_settings(s, "scoop.insert", [](EpisodeOptions& o) -> control::StopConditions& { return o.scoop.insert; });
     detail::add_stop_settings(s, "scoop.scoop", [](EpisodeOptions& o) -> control::StopConditions& { return o.scoop.scoop; });
@@ -123,14 +124,37 @@ inline const std::vector<EpisodeSetting>& episode_settings() {
     s.push_back(setting("cut.overhang", "m", "the full-depth edge beyond the material's far end", [](EpisodeOptions& o) -> double& { return o.cut.overhang; }, -0.5, 0.5));
     s.push_back(setting("cut.full_edge_fraction", "", "how far towards the tip the edge keeps its full depth", [](EpisodeOptions& o) -> double& { return o.cut.full_edge_fraction; }, 0.0, 1.0));
     s.push_back(setting("cut.handle_clearance", "m", "between the material's top and a pitched blade's back end", [](EpisodeOptions& o) -> double& { return o.cut.handle_clearance; }, 0.0, 0.5));
-    detail::add_tolerance_settings(s, "cut", [](EpisodeOptions& o) -> GoalTolerances& { return o.cut.tolerances; });
+    detail::add_tolerance_settings(s, "cut", [](EpisodeOptions& o) -> skills::GoalTolerances& { return o.cut.tolerances; });
     detail::add_stop_settings(s, "cut.above", [](EpisodeOptions& o) -> control::StopConditions& { return o.cut.above; });
     detail::add_stop_settings(s, "cut.cut", [](EpisodeOptions& o) -> control::StopConditions& { return o.cut.cut; });
     detail::add_stop_settings(s, "cut.pull", [](EpisodeOptions& o) -> control::StopConditions& { return o.cut.pull; });
+    s.push_back(setting("perception.voxels_per_diagonal", "count", "a tool's voxel grid: its cloud's diagonal over this", [](EpisodeOptions& o) -> double& { return o.perception.preprocess.voxels_per_diagonal; }, 10.0, 1000.0));
+    s.push_back(setting("perception.max_voxels", "count", "a tool's voxels at most (0: no cap)", [](EpisodeOptions& o) -> int& { return o.perception.preprocess.max_voxels; }, 0, 1e6));
+    s.push_back(setting("perception.container_voxels_per_diagonal", "count", "a container's voxel grid: its cloud's diagonal over this", [](EpisodeOptions& o) -> double& { return o.perception.container_preprocess.voxels_per_diagonal; }, 10.0, 1000.0));
+    s.push_back(setting("perception.outlier_std_ratio", "", "a point farther than this many deviations from its neighbours is an outlier", [](EpisodeOptions& o) -> double& { return o.perception.preprocess.outlier_std_ratio; }, 0.5, 10.0));
+    s.push_back(setting("perception.max_parts", "count", "parts a tool is segmented into at most", [](EpisodeOptions& o) -> int& { return o.perception.segment.max_parts; }, 1, 20));
+    s.push_back(setting("perception.min_task_score", "", "a part scored below this for the task leaves the tool unusable", [](EpisodeOptions& o) -> double& { return o.perception.tool_features.min_task_score; }, 0.0, 1.0));
+    s.push_back(setting("perception.rim_band_voxels", "count", "voxels of the top band taken as a container's rim", [](EpisodeOptions& o) -> double& { return o.perception.container.rim_band_voxels; }, 0.25, 10.0));
     s.push_back(setting("block.friction", "", "of the block's spheres", [](EpisodeOptions& o) -> double& { return o.block.friction; }, 0.0, 10.0));
     return s;
   }();
   return all;
+}
+
+namespace detail {
+inline void check_range(const EpisodeSetting& s, double value) {
+  if (!std::isfinite(value)) throw Error("setting '" + s.name + "': the value is not a finite number");
+  if (s.integral && value != std::round(value)) throw Error("setting '" + s.name + "' takes a whole number, got " + std::to_string(value));
+  if (value < s.min_value || value > s.max_value)
+    throw Error("setting '" + s.name + "' = " + std::to_string(value) + " is outside [" + std::to_string(s.min_value) + ", " +
+                std::to_string(s.max_value) + "] (" + s.description + ")");
+}
+}  // namespace detail
+
+/// Every option within its range, or an error naming the first that is not: the ranges are
+/// stated once, in `episode_settings`, for the command line and for C++ callers alike.
+inline void check_episode_options(const EpisodeOptions& options) {
+  for (const auto& s : episode_settings()) detail::check_range(s, s.get(options));
 }
 
 /// Sets one option by name; an unknown name, a value that is not a finite number, not a whole
@@ -138,11 +162,7 @@ inline const std::vector<EpisodeSetting>& episode_settings() {
 inline void set_episode_option(EpisodeOptions& options, std::string_view name, double value) {
   for (const auto& s : episode_settings()) {
     if (s.name != name) continue;
-    if (!std::isfinite(value)) throw Error("setting '" + s.name + "': the value is not a finite number");
-    if (s.integral && value != std::round(value)) throw Error("setting '" + s.name + "' takes a whole number, got " + std::to_string(value));
-    if (value < s.min_value || value > s.max_value)
-      throw Error("setting '" + s.name + "' = " + std::to_string(value) + " is outside [" + std::to_string(s.min_value) + ", " +
-                  std::to_string(s.max_value) + "]");
+    detail::check_range(s, value);
     s.set(options, value);
     return;
   }
@@ -165,4 +185,4 @@ inline void set_episode_option(EpisodeOptions& options, std::string_view assignm
   set_episode_option(options, name, value);
 }
 
-}  // namespace tooluse::skills
+}  // namespace tooluse::episode

@@ -6,8 +6,9 @@
 #include <fstream>
 #include <iterator>
 
-#include "tooluse/io/episode_json.hpp"
-#include "tooluse/io/episode_picture.hpp"
+#include "tooluse/episode/episode.hpp"
+#include "tooluse/episode/json.hpp"
+#include "tooluse/episode/picture.hpp"
 #undef CHECK
 #include <catch2/catch.hpp>
 
@@ -33,17 +34,17 @@ std::pair<int, int> png_size(const fs::path& path) {
 }  // namespace
 
 TEST_CASE("a scrape's trajectory CSV replays in the simulator to the same end state", "[skills][sim][replay]") {
-  const auto tool = skills::kitchen_tool_object("spatula_flat");
-  const auto bowl = skills::kitchen_container_object("bowl");
-  const auto recorded = skills::run_episode(Task::scrape, tool, bowl);
+  const auto tool = episode::kitchen_tool_object("spatula_flat");
+  const auto bowl = episode::kitchen_container_object("bowl");
+  const auto recorded = episode::run_episode(Task::scrape, tool, bowl);
   REQUIRE(recorded.success);
   const fs::path dir = scratch("replay");
-  io::write_trajectory_csv((dir / "trajectory.csv").string(), recorded);
+  episode::write_trajectory_csv((dir / "trajectory.csv").string(), recorded);
 
-  skills::EpisodeOptions options;
-  options.replay = io::read_trajectory_csv((dir / "trajectory.csv").string());
+  episode::EpisodeOptions options;
+  options.replay = episode::read_trajectory_csv((dir / "trajectory.csv").string());
   REQUIRE(options.replay->times.size() == recorded.trajectory.size());
-  const auto replayed = skills::run_episode(Task::scrape, tool, bowl, options);
+  const auto replayed = episode::run_episode(Task::scrape, tool, bowl, options);
   INFO(replayed.reason);
   CHECK(replayed.replayed);
   CHECK(replayed.phases.empty());  // no skill ran: only the recorded joints
@@ -60,17 +61,17 @@ TEST_CASE("a scrape's trajectory CSV replays in the simulator to the same end st
   CHECK((a.material[0] - b.material[0]).norm() < 0.02);
 
   SECTION("pictures: one scene per phase and the settled end, and the goal-distance plot") {
-    const auto paths = io::save_phase_pictures((dir / "pictures").string(), recorded, tool.mesh, &bowl.mesh);
+    const auto paths = episode::save_phase_pictures((dir / "pictures").string(), recorded, tool.mesh, &bowl.mesh);
     REQUIRE(paths.size() == recorded.phases.size() + 1);
     for (const auto& p : paths) CHECK(png_size(p) == std::pair<int, int>(1040, 476));
-    io::save_error_plot((dir / "goal_distance.png").string(), recorded);
+    episode::save_error_plot((dir / "goal_distance.png").string(), recorded);
     CHECK(png_size(dir / "goal_distance.png") == std::pair<int, int>(900, 420));
   }
   SECTION("material lost off the table is drawn, but does not reframe the pictures") {
     auto lost = recorded;
     for (auto& shot : lost.snapshots) shot.material.push_back(recorded.table_top_centre + Eigen::Vector3d(0.1, 0, -3.0));
-    const auto framed = io::save_phase_pictures((dir / "framed").string(), recorded, tool.mesh, &bowl.mesh);
-    const auto with_lost = io::save_phase_pictures((dir / "lost").string(), lost, tool.mesh, &bowl.mesh);
+    const auto framed = episode::save_phase_pictures((dir / "framed").string(), recorded, tool.mesh, &bowl.mesh);
+    const auto with_lost = episode::save_phase_pictures((dir / "lost").string(), lost, tool.mesh, &bowl.mesh);
     REQUIRE(framed.size() == with_lost.size());
     auto bytes = [](const std::string& path) {
       std::ifstream in(path, std::ios::binary);
@@ -93,7 +94,7 @@ TEST_CASE("trajectory files that are not trajectories are refused with the line 
   };
   auto message = [&](const std::string& text) {
     try {
-      io::read_trajectory_csv(write(text));
+      episode::read_trajectory_csv(write(text));
     } catch (const Error& e) {
       return std::string(e.what());
     }
@@ -106,13 +107,13 @@ TEST_CASE("trajectory files that are not trajectories are refused with the line 
   CHECK_THAT(message("time,a\n0,nan\n"), Catch::Contains("not a finite number"));
   CHECK_THAT(message("time,a\n0,1\n0,2\n"), Catch::Contains("line 3: time does not increase"));
   CHECK_THAT(message("time,a\n"), Catch::Contains("no rows"));
-  CHECK_THROWS_WITH(io::read_trajectory_csv((dir / "missing.csv").string()), Catch::Contains("cannot read trajectory"));
+  CHECK_THROWS_WITH(episode::read_trajectory_csv((dir / "missing.csv").string()), Catch::Contains("cannot read trajectory"));
   // a readable file for another robot: the episode says so and runs nothing
-  skills::EpisodeOptions options;
-  options.replay = io::read_trajectory_csv(write("time,elbow\n0,0.1\n0.5,0.2\n"));
-  const auto r = skills::run_episode(Task::cut, skills::kitchen_tool_object("chef_knife"), std::nullopt, options);
+  episode::EpisodeOptions options;
+  options.replay = episode::read_trajectory_csv(write("time,elbow\n0,0.1\n0.5,0.2\n"));
+  const auto r = episode::run_episode(Task::cut, episode::kitchen_tool_object("chef_knife"), std::nullopt, options);
   CHECK_FALSE(r.success);
-  CHECK_THAT(r.reason, Catch::Contains("not the right arm's"));
+  CHECK_THAT(r.reason, Catch::Contains("not the arm's"));
   fs::remove_all(dir);
 }
 

@@ -8,13 +8,13 @@
 #include <nlohmann/json.hpp>
 
 #include "tooluse/core/error.hpp"
-#include "tooluse/skills/episode.hpp"
+#include "tooluse/episode/scene.hpp"
 
-namespace tooluse::io {
+namespace tooluse::episode {
 
-inline nlohmann::json to_json(const skills::EpisodeResult& r) {
+inline nlohmann::json to_json(const EpisodeResult& r) {
   nlohmann::json j;
-  j["task"] = std::string(to_string(r.task));
+  j["task"] = r.task;
   j["tool"] = r.tool;
   j["container"] = r.container;
   j["success"] = r.success;
@@ -28,7 +28,7 @@ inline nlohmann::json to_json(const skills::EpisodeResult& r) {
   j["goals"] = nlohmann::json::array();
   for (const auto& g : r.goals) j["goals"].push_back({{"phase", g.phase}, {"target", {g.target.x(), g.target.y(), g.target.z()}}});
   j["sim_time_s"] = r.sim_time_s;
-  if (r.task == Task::scoop && r.grains_poured > 0) {
+  if (r.grains_poured > 0) {
     j["grains_poured"] = r.grains_poured;
     j["grains_settled_in"] = r.grains_settled_in;
   }
@@ -42,7 +42,7 @@ inline nlohmann::json to_json(const skills::EpisodeResult& r) {
 }
 
 /// time, then one column per joint (radians or metres), named in the header.
-inline void write_trajectory_csv(const std::string& path, const skills::EpisodeResult& r) {
+inline void write_trajectory_csv(const std::string& path, const EpisodeResult& r) {
   std::ofstream out(path);
   if (!out) throw Error("cannot write trajectory '" + path + "'");
   out << "time";
@@ -58,10 +58,10 @@ inline void write_trajectory_csv(const std::string& path, const skills::EpisodeR
 
 /// Reads what write_trajectory_csv wrote (or any CSV with a `time` column first and one column per
 /// joint, named in the header). Errors name the file, the line and what is wrong.
-inline skills::JointTrajectory read_trajectory_csv(const std::string& path) {
+inline JointTrajectory read_trajectory_csv(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw Error("cannot read trajectory '" + path + "'");
-  skills::JointTrajectory t;
+  JointTrajectory t;
   std::string line;
   auto split = [](const std::string& s) {
     std::vector<std::string> cells;
@@ -102,4 +102,4 @@ inline skills::JointTrajectory read_trajectory_csv(const std::string& path) {
   return t;
 }
 
-}  // namespace tooluse::io
+}  // namespace tooluse::episode

@@ -8,9 +8,9 @@
 #include "tooluse/geometry/primitives.hpp"
 #include "tooluse/io/picture.hpp"
 #include "tooluse/io/plot.hpp"
-#include "tooluse/skills/episode.hpp"
+#include "tooluse/episode/scene.hpp"
 
-namespace tooluse::io {
+namespace tooluse::episode {
 
 namespace detail {
 inline std::string file_safe(std::string s) {
@@ -25,14 +25,14 @@ inline Points3 to_points(const std::vector<Vector3>& v) {
 }
 
 /// Draws one snapshot into a picture (the table, the container, the material, the tool, the arm).
-inline void draw_snapshot(Picture& picture, const skills::EpisodeResult& r, const skills::SceneSnapshot& shot,
+inline void draw_snapshot(Picture& picture, const EpisodeResult& r, const SceneSnapshot& shot,
                           const TriangleMesh& tool_mesh, const TriangleMesh* container_mesh) {
   if (r.table_size.minCoeff() > 0) {
     const Vector3 centre = r.table_top_centre - Vector3(0, 0, 0.5 * r.table_size.z());
     picture.draw_mesh(transformed(make_box(r.table_size), Eigen::Affine3d(Eigen::Translation3d(centre))), {205, 185, 150});
   }
   if (container_mesh) picture.draw_mesh(transformed(*container_mesh, Eigen::Affine3d(r.world_T_container.matrix())), {150, 170, 200});
-  const Rgb material = r.task == Task::scrape ? Rgb{250, 215, 60} : r.task == Task::scoop ? Rgb{200, 120, 50} : Rgb{220, 160, 110};
+  const Rgb material = r.task == "scrape" ? Rgb{250, 215, 60} : r.task == "scoop" ? Rgb{200, 120, 50} : Rgb{220, 160, 110};
   if (!shot.material.empty()) picture.draw_spheres(to_points(shot.material), std::max(r.material_radius, 0.004), material);
   picture.draw_mesh(transformed(tool_mesh, Eigen::Affine3d(shot.world_T_tool.matrix())), {90, 90, 100});
   for (std::size_t k = 1; k < shot.arm.size(); ++k) picture.draw_rod(shot.arm[k - 1], shot.arm[k], 0.03, {170, 170, 175});
@@ -40,7 +40,7 @@ inline void draw_snapshot(Picture& picture, const skills::EpisodeResult& r, cons
 }  // namespace detail
 
 /// One PNG per snapshot in `dir` (`NN_phase.png`); returns their paths.
-inline std::vector<std::string> save_phase_pictures(const std::string& dir, const skills::EpisodeResult& r,
+inline std::vector<std::string> save_phase_pictures(const std::string& dir, const EpisodeResult& r,
                                                     const TriangleMesh& tool_mesh, const TriangleMesh* container_mesh = nullptr) {
   std::filesystem::create_directories(dir);
   // frame the work space: where the material and the tool were, over the whole episode; material
@@ -66,7 +66,7 @@ inline std::vector<std::string> save_phase_pictures(const std::string& dir, cons
   const int W = 520, H = 440;
   for (std::size_t k = 0; k < r.snapshots.size(); ++k) {
     const auto& shot = r.snapshots[k];
-    detail::CairoCanvas canvas(2 * W, H + 36);
+    io::detail::CairoCanvas canvas(2 * W, H + 36);
     const Vector3 views[2] = {Vector3(0, 1, -0.25), Vector3(-1, 0.35, -0.6)};
     for (int v = 0; v < 2; ++v) {
       Picture picture(W, H, views[v], Vector3::UnitZ(), lo, hi, {245, 245, 245});
@@ -83,7 +83,7 @@ inline std::vector<std::string> save_phase_pictures(const std::string& dir, cons
     }
     canvas.colour({0, 0, 0});
     char title[200];
-    std::snprintf(title, sizeof title, "%s: %s with %s  -  end of '%s' at %.2f s", std::string(to_string(r.task)).c_str(), r.tool.c_str(),
+    std::snprintf(title, sizeof title, "%s: %s with %s  -  end of '%s' at %.2f s", r.task.c_str(), r.tool.c_str(),
                   r.container.c_str(), shot.phase.c_str(), shot.time);
     canvas.text(10, 24, title, 15);
     canvas.text(2 * W - 10.0, 24, "left: from the right   right: from the front", 12, 1.0);
@@ -96,16 +96,16 @@ inline std::vector<std::string> save_phase_pictures(const std::string& dir, cons
 }
 
 /// The goal distance of the running phase at every control tick, phases marked where they start.
-inline void save_error_plot(const std::string& path, const skills::EpisodeResult& r) {
-  LinePlot plot;
-  plot.title = std::string(to_string(r.task)) + ": " + r.tool + " with " + r.container + " - distance to the phase's goal";
+inline void save_error_plot(const std::string& path, const EpisodeResult& r) {
+  io::LinePlot plot;
+  plot.title = r.task + ": " + r.tool + " with " + r.container + " - distance to the phase's goal";
   plot.x_label = "time (s)";
   plot.y_label = "distance of the tool point to its goal (m)";
-  Series s{"goal distance", r.error_times, r.goal_distances, {0.15, 0.35, 0.75}};
+  io::Series s{"goal distance", r.error_times, r.goal_distances, {0.15, 0.35, 0.75}};
   plot.series.push_back(std::move(s));
   for (const auto& p : r.phases) plot.markers.push_back({p.start_time, p.name + (p.reached ? "" : " (" + p.reason + ")")});
   if (r.position_tolerance > 0) plot.levels.push_back({r.position_tolerance, "dead band per axis"});
-  save_png(plot, path);
+  io::save_png(plot, path);
 }
 
-}  // namespace tooluse::io
+}  // namespace tooluse::episode

@@ -5,14 +5,14 @@
 #include <numbers>
 
 #include "tooluse/geometry/mesh_io.hpp"
-#include "tooluse/skills/episode.hpp"
+#include "tooluse/episode/episode.hpp"
 #undef CHECK
 #include <catch2/catch.hpp>
 
 using namespace tooluse;
 
 namespace {
-skills::EpisodeObject ycb(const std::string& folder) {
+episode::EpisodeObject ycb(const std::string& folder) {
   const auto path = std::filesystem::path(TOOLUSE_ASSETS_DIR) / "objects" / "ycb" / folder / "google_16k" / "textured.obj";
   return {folder, load_mesh(path), std::nullopt};
 }
@@ -21,7 +21,7 @@ skills::EpisodeObject ycb(const std::string& folder) {
 TEST_CASE("YCB: the spatula and the knife scrape butter into the YCB bowl and mug", "[skills][sim][assets]") {
   for (const char* tool : {"033_spatula", "032_knife"})
     for (const char* container : {"024_bowl", "025_mug"}) {
-      const auto r = skills::run_episode(Task::scrape, ycb(tool), ycb(container));
+      const auto r = episode::run_episode(Task::scrape, ycb(tool), ycb(container));
       INFO(tool << " into " << container << ": " << r.reason);
       REQUIRE(r.phases.size() == 3);
       CHECK(r.metric.value == 1.0);  // the butter is inside the container's footprint and height
@@ -30,7 +30,7 @@ TEST_CASE("YCB: the spatula and the knife scrape butter into the YCB bowl and mu
 }
 
 TEST_CASE("YCB: the knife cuts the block", "[skills][sim][assets]") {
-  const auto r = skills::run_episode(Task::cut, ycb("032_knife"), std::nullopt);
+  const auto r = episode::run_episode(Task::cut, ycb("032_knife"), std::nullopt);
   INFO(r.reason);
   REQUIRE(r.phases.size() == 3);
   CHECK(r.metric.value == 0.0);  // no glue joint left among those across the blade's plane at rest
@@ -40,7 +40,7 @@ TEST_CASE("YCB: the knife cuts the block", "[skills][sim][assets]") {
 TEST_CASE("YCB: the spoon scoops grains from the YCB bowl, its shallow bowl held level", "[skills][sim][assets]") {
   // The scan's bowl is a 3 mm hollow (a lump fills the rest of it): found fit to scoop on this
   // seed's scan (not on seeds 1 and 2), and it holds few of the 16 mm grains.
-  const auto r = skills::run_episode(Task::scoop, ycb("031_spoon"), ycb("024_bowl"));
+  const auto r = episode::run_episode(Task::scoop, ycb("031_spoon"), ycb("024_bowl"));
   INFO(r.reason);
   REQUIRE(r.phases.size() == 4);
   CHECK(r.metric.value >= r.metric.threshold);
@@ -63,7 +63,7 @@ TEST_CASE("YCB: the spoon scoops grains from the YCB bowl, its shallow bowl held
 TEST_CASE("YCB: the bundled spoon scoops grains from the YCB mug, going in and turning clear of its rim", "[skills][sim][assets]") {
   // The mug's aperture (8.7 cm) leaves the 6.7 cm head less than the full 5 cm sweep: it goes in
   // with its heel clear of the near rim and turns with its tip clear of the far one.
-  const auto r = skills::run_episode(Task::scoop, skills::kitchen_tool_object("spoon"), ycb("025_mug"));
+  const auto r = episode::run_episode(Task::scoop, episode::kitchen_tool_object("spoon"), ycb("025_mug"));
   INFO(r.reason);
   REQUIRE(r.phases.size() == 4);
   for (const auto& phase : r.phases) {
@@ -83,7 +83,7 @@ TEST_CASE("YCB: the pitcher, its scan closed under the rim, is seen upright and 
   // front half held more lying on its back and the rim came out 12 cm low and sideways; standing
   // on the table, its opening faces up.
   const auto container = ycb("019_pitcher_base");
-  const auto r = skills::run_episode(Task::scrape, ycb("033_spatula"), container);
+  const auto r = episode::run_episode(Task::scrape, ycb("033_spatula"), container);
   INFO(r.reason);
   REQUIRE(r.container_model.has_value());
   const auto& rim = r.container_model->rim;

@@ -4,8 +4,9 @@
 #include <limits>
 #include <numbers>
 
-#include "tooluse/io/episode_json.hpp"
-#include "tooluse/skills/episode.hpp"
+#include "tooluse/episode/json.hpp"
+#include "tooluse/episode/settings.hpp"
+#include "tooluse/episode/episode.hpp"
 #undef CHECK
 #include <catch2/catch.hpp>
 #include <optional>
@@ -13,11 +14,11 @@
 using namespace tooluse;
 
 namespace {
-skills::EpisodeResult scrape_default(std::uint64_t seed) {
-  const auto scene = skills::default_scene(Task::scrape);
-  skills::EpisodeOptions options;
+episode::EpisodeResult scrape_default(std::uint64_t seed) {
+  const auto scene = episode::default_scene(Task::scrape);
+  episode::EpisodeOptions options;
   options.seed = seed;
-  return skills::run_episode(Task::scrape, skills::kitchen_tool_object(scene.tool), skills::kitchen_container_object(scene.container), options);
+  return episode::run_episode(Task::scrape, episode::kitchen_tool_object(scene.tool), episode::kitchen_container_object(scene.container), options);
 }
 }  // namespace
 
@@ -79,8 +80,8 @@ TEST_CASE("scraping with the bundled spatula puts the butter into the bowl", "[s
 }
 
 TEST_CASE("cutting with the bundled chef's knife separates the block along the blade's path", "[skills][sim]") {
-  const auto scene = skills::default_scene(Task::cut);
-  const auto r = skills::run_episode(Task::cut, skills::kitchen_tool_object(scene.tool), std::nullopt);
+  const auto scene = episode::default_scene(Task::cut);
+  const auto r = episode::run_episode(Task::cut, episode::kitchen_tool_object(scene.tool), std::nullopt);
   INFO(r.reason);
   REQUIRE(r.phases.size() == 3);
   CHECK(r.phases[1].reason == "contact");  // the table stopped the blade
@@ -101,7 +102,7 @@ TEST_CASE("a table knife shallower than the block cuts it tip-down", "[skills][s
   scene.blade_depth = 0.018;
   CHECK_THROWS_WITH(skills::cut_pitch(scene, 0.04, p), Catch::Contains("cannot reach through"));
 
-  const auto r = skills::run_episode(Task::cut, skills::kitchen_tool_object("table_knife"), std::nullopt);
+  const auto r = episode::run_episode(Task::cut, episode::kitchen_tool_object("table_knife"), std::nullopt);
   INFO(r.reason);
   REQUIRE(r.phases.size() == 3);
   CHECK(r.phases[1].reason == "contact");  // the table stopped the tip
@@ -121,7 +122,7 @@ TEST_CASE("a spatula wider than a mug's opening scrapes over it flat", "[skills]
   CHECK(skills::scrape_tilt(rim, 0.10, 0.08, p) == p.tilt);
   CHECK(skills::scrape_tilt(rim, 0.10, 0.0, p) == p.tilt);  // the head's width unknown
 
-  const auto r = skills::run_episode(Task::scrape, skills::kitchen_tool_object("spatula_flat"), skills::kitchen_container_object("mug"));
+  const auto r = episode::run_episode(Task::scrape, episode::kitchen_tool_object("spatula_flat"), episode::kitchen_container_object("mug"));
   INFO(r.reason);
   REQUIRE(r.phases.size() == 3);
   // the face lay level on the rim
@@ -132,8 +133,8 @@ TEST_CASE("a spatula wider than a mug's opening scrapes over it flat", "[skills]
 }
 
 TEST_CASE("scooping with the bundled ladle lifts grains out of the bowl", "[skills][sim]") {
-  const auto scene = skills::default_scene(Task::scoop);
-  const auto r = skills::run_episode(Task::scoop, skills::kitchen_tool_object(scene.tool), skills::kitchen_container_object(scene.container));
+  const auto scene = episode::default_scene(Task::scoop);
+  const auto r = episode::run_episode(Task::scoop, episode::kitchen_tool_object(scene.tool), episode::kitchen_container_object(scene.container));
   INFO(r.reason);
   REQUIRE(r.phases.size() == 4);
   for (const auto& p : r.phases) CHECK(p.reached);
@@ -143,7 +144,7 @@ TEST_CASE("scooping with the bundled ladle lifts grains out of the bowl", "[skil
   REQUIRE(r.snapshots.size() == 5);  // one per phase, one settled
   // the bowl (radius 5 cm at the bottom, 8 cm at the rim, 6 cm deep) filled to the default
   // fraction of its depth: a frustum's volume, poured loose (58 %), in 8 mm grains
-  const skills::EpisodeOptions o;
+  const episode::EpisodeOptions o;
   const double level = o.grains_fill * 0.06, r_level = 0.05 + 0.03 * level / 0.06;
   const double volume = std::numbers::pi * level / 3 * (0.05 * 0.05 + 0.05 * r_level + r_level * r_level);
   const double grains = 0.58 * volume / (4.0 / 3.0 * std::numbers::pi * std::pow(o.grains.radius, 3));
@@ -157,36 +158,50 @@ TEST_CASE("the same seed gives the same episode and the same JSON", "[skills][si
   REQUIRE(a.trajectory.size() == b.trajectory.size());
   for (std::size_t i = 0; i < a.trajectory.size(); ++i) REQUIRE(a.trajectory[i] == b.trajectory[i]);
   CHECK(a.goal_distances == b.goal_distances);
-  auto ja = io::to_json(a), jb = io::to_json(b);
+  auto ja = episode::to_json(a), jb = episode::to_json(b);
   for (auto* j : {&ja, &jb}) j->erase("wall_time_s"), j->erase("perception_ms");  // the only wall-clock fields
   CHECK(ja.dump() == jb.dump());
 }
 
 TEST_CASE("a tool with no part for the task, or a container too shallow, is refused with the reason", "[skills][sim]") {
   SECTION("a spoon cannot cut") {
-    const auto r = skills::run_episode(Task::cut, skills::kitchen_tool_object("spoon"), std::nullopt);
+    const auto r = episode::run_episode(Task::cut, episode::kitchen_tool_object("spoon"), std::nullopt);
     CHECK_FALSE(r.success);
     CHECK(r.reason.find("no part usable to cut") != std::string::npos);
     CHECK(r.trajectory.empty());  // nothing was run
   }
   SECTION("a tray 1.5 cm deep is too shallow to scoop from") {
-    skills::EpisodeObject tray{"tray", make_vessel({{0, 0}, {0.10, 0}, {0.11, 0.015}}, 0.004, 48), std::nullopt};
-    const auto r = skills::run_episode(Task::scoop, skills::kitchen_tool_object("ladle"), tray);
+    episode::EpisodeObject tray{"tray", make_vessel({{0, 0}, {0.10, 0}, {0.11, 0.015}}, 0.004, 48), std::nullopt};
+    const auto r = episode::run_episode(Task::scoop, episode::kitchen_tool_object("ladle"), tray);
     CHECK_FALSE(r.success);
     CHECK(r.reason.find("too shallow") != std::string::npos);
   }
   SECTION("a scoop needs a container") {
-    const auto r = skills::run_episode(Task::scoop, skills::kitchen_tool_object("ladle"), std::nullopt);
+    const auto r = episode::run_episode(Task::scoop, episode::kitchen_tool_object("ladle"), std::nullopt);
     CHECK(r.reason.find("needs a container") != std::string::npos);
   }
   SECTION("a collision cell that is not a length is refused before anything runs") {
     for (double cell : {0.0, -0.01, std::numeric_limits<double>::quiet_NaN(), 1.0}) {
-      skills::EpisodeOptions o;
+      episode::EpisodeOptions o;
       o.tool_collision_cell = cell;
-      const auto r = skills::run_episode(Task::scrape, skills::kitchen_tool_object("spatula_flat"), skills::kitchen_container_object("bowl"), o);
+      const auto r = episode::run_episode(Task::scrape, episode::kitchen_tool_object("spatula_flat"), episode::kitchen_container_object("bowl"), o);
       CHECK_FALSE(r.success);
-      CHECK(r.reason.find("collision cell") != std::string::npos);
+      CHECK(r.reason.find("tool_collision_cell") != std::string::npos);
       CHECK(r.trajectory.empty());
+    }
+  }
+  SECTION("a setting out of range is refused with its range, the same from C++ and by name") {
+    episode::EpisodeOptions o;
+    o.base_advance = 0.4;
+    const auto r = episode::run_episode(Task::cut, episode::kitchen_tool_object("chef_knife"), std::nullopt, o);
+    CHECK_FALSE(r.success);
+    CHECK_THAT(r.reason, Catch::Contains("episode.base_advance") && Catch::Contains("[0.000000, 0.300000]"));
+    episode::EpisodeOptions by_name;
+    try {
+      episode::set_episode_option(by_name, "episode.base_advance=0.4");
+      FAIL("an out-of-range value was accepted");
+    } catch (const Error& e) {
+      CHECK(std::string(e.what()) == r.reason);
     }
   }
 }
@@ -195,9 +210,8 @@ namespace {
 /// A bundled tool scanned from six views, perceived for the task and placed in the gripper at
 /// its perceived grasp, as the episode holds it.
 skills::ToolInHand scanned_in_hand(const std::string& name, Task task) {
-  const TriangleMesh mesh = skills::kitchen_tool_object(name).mesh;
-  const Eigen::Vector3d c = 0.5 * (mesh.vertices.rowwise().minCoeff() + mesh.vertices.rowwise().maxCoeff());
-  const auto seen = perception::perceive_tool(scan_mesh(mesh, skills::detail::views_around(c, 0.5), DepthCamera{}, 0).points, task);
+  const TriangleMesh mesh = episode::kitchen_tool_object(name).mesh;
+  const auto seen = perception::perceive_tool(scan_mesh(mesh, ScanPlan{}.turntable(mesh), DepthCamera{}, 0).points, task);
   REQUIRE(seen.features.usable);
   skills::ToolInHand held;
   held.features = seen.features;
@@ -312,7 +326,7 @@ TEST_CASE("a skill rehearsed on a perfect arm says which phase is out of reach",
     skills::ScrapeScene scene;
     scene.rim.centre = rim_centre;
     scene.rim.a = scene.rim.b = 0.08;
-    return skills::detail::out_of_reach(skills::make_scrape<8>(chain, held, scene, Eigen::Vector3d(0.5, -0.2, 0.9)), q, 60.0, 0.05);
+    return episode::out_of_reach<8>(skills::make_scrape<8>(chain, held, scene, Eigen::Vector3d(0.5, -0.2, 0.9)), q, 60.0, 0.05);
   };
   // a bowl on the table in front of the arm: every phase reached
   const auto near = rehearse(Eigen::Vector3d(0.65, -0.2, 0.70));
@@ -325,19 +339,19 @@ TEST_CASE("a skill rehearsed on a perfect arm says which phase is out of reach",
 }
 
 TEST_CASE("a container out of reach brings the base closer, then is refused saying how far it came", "[skills][sim]") {
-  const auto tool = skills::kitchen_tool_object("spatula_flat");
-  const auto bowl = skills::kitchen_container_object("bowl");
-  skills::EpisodeOptions o;
+  const auto tool = episode::kitchen_tool_object("spatula_flat");
+  const auto bowl = episode::kitchen_container_object("bowl");
+  episode::EpisodeOptions o;
   o.container_offset = {0.40, -0.20, 0};  // at the table's far edge, 1.35 m ahead
   o.max_base_advance = 0.10;
-  const auto r = skills::run_episode(Task::scrape, tool, bowl, o);
+  const auto r = episode::run_episode(Task::scrape, tool, bowl, o);
   CHECK_FALSE(r.success);
   CHECK(r.out_of_reach);
   CHECK_THAT(r.reason, Catch::Contains("out of the arm's reach") && Catch::Contains("driven up to 0.100 m closer"));
   CHECK(r.base_advance == Approx(0.10));
   CHECK(r.trajectory.empty());  // refused before anything moved
   o.max_base_advance = 0;
-  const auto stays = skills::run_episode(Task::scrape, tool, bowl, o);
+  const auto stays = episode::run_episode(Task::scrape, tool, bowl, o);
   CHECK(stays.out_of_reach);
   CHECK(stays.base_advance == 0);
   CHECK(stays.reason.find("driven") == std::string::npos);
@@ -345,7 +359,7 @@ TEST_CASE("a container out of reach brings the base closer, then is refused sayi
   // runs one step beyond that (at the edge of reach the arm meets the bowl before its goal)
   o.container_offset = {0.28, -0.20, 0};
   o.max_base_advance = 0.15;
-  const auto moved = skills::run_episode(Task::scrape, tool, bowl, o);
+  const auto moved = episode::run_episode(Task::scrape, tool, bowl, o);
   INFO(moved.reason);
   CHECK(moved.success);
   CHECK(moved.base_advance == Approx(0.15));
@@ -354,6 +368,6 @@ TEST_CASE("a container out of reach brings the base closer, then is refused sayi
   CHECK_THAT(moved.warnings.back(), Catch::Contains("the base drove 0.150 m closer") && Catch::Contains("out of the arm's reach"));
   // off the table's edge: refused, not dropped
   o.container_offset = {0.0, 0.78, 0};
-  const auto off = skills::run_episode(Task::scrape, tool, bowl, o);
+  const auto off = episode::run_episode(Task::scrape, tool, bowl, o);
   CHECK_THAT(off.reason, Catch::Contains("does not stand on the table"));
 }

@@ -1,0 +1,78 @@
+#!/usr/bin/env bash
+# The results page, docs/results.md, written from the sweeps' JSON lines in docs/results/ by
+# `tooluse report --reasons`. With --run NAME... it first runs those sweeps again (two shards under
+# GNU parallel), replacing their JSON lines. It also writes docs/settings.md from `tooluse settings`.
+# Run from the project root after a build.
+#
+#   bash scripts/results.sh                       # rewrite the page from the stored results
+#   bash scripts/results.sh --run kitchen-cut ycb-scrape
+#
+# Sweeps: kitchen-cut, kitchen-scrape, kitchen-scoop (every bundled tool and container), ycb-cut,
+# ycb-scrape, ycb-scoop (the YCB tools with the YCB, pan and bundled containers; needs the assets).
+# CLI (default build/apps/tooluse) is the program, SEEDS (default 1) the seeds per pair.
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cli="${CLI:-$root/build/apps/tooluse}"
+seeds="${SEEDS:-1}"
+dir="$root/docs/results"
+A="${TOOLUSE_ASSETS_DIR:-$root/../shared/assets}/objects"
+Y="$A/ycb"
+ycb_tools="$Y/030_fork/google_16k/textured.obj,$Y/031_spoon/google_16k/textured.obj,$Y/032_knife/google_16k/textured.obj,$Y/033_spatula/google_16k/textured.obj"
+ycb_containers="$Y/024_bowl/google_16k/textured.obj,$Y/025_mug/google_16k/textured.obj,$Y/029_plate/google_16k/textured.obj,$Y/019_pitcher_base/google_16k/textured.obj,$A/pan_tefal/pan_tefal.obj,kitchen"
+
+sweep_arguments() {  # NAME → the trials arguments
+  case "$1" in
+    kitchen-cut) echo "--task cut --tools kitchen" ;;
+    kitchen-scrape) echo "--task scrape --tools kitchen --containers kitchen" ;;
+    kitchen-scoop) echo "--task scoop --tools kitchen --containers kitchen" ;;
+    ycb-cut) echo "--task cut --tools $ycb_tools" ;;
+    ycb-scrape) echo "--task scrape --tools $ycb_tools --containers $ycb_containers" ;;
+    ycb-scoop) echo "--task scoop --tools $ycb_tools --containers $ycb_containers" ;;
+    *) echo "scripts/results.sh: no sweep '$1'" >&2; exit 2 ;;
+  esac
+}
+
+mkdir -p "$dir"
+if [ "${1:-}" = "--run" ]; then
+  shift
+  for name in "$@"; do
+    args="$(sweep_arguments "$name")"
+    rm -f "$dir/$name".shard-*.jsonl
+    # shellcheck disable=SC2086
+    parallel --will-cite -j2 "$cli" trials $args --seeds "$seeds" --shard {}/2 --out "$dir/$name.shard-{}.jsonl" ::: 0 1
+    cat "$dir/$name".shard-*.jsonl > "$dir/$name.jsonl" && rm -f "$dir/$name".shard-*.jsonl
+    { echo "trials $args --seeds $seeds" | sed "s#$root/##g; s#$A#ASSETS#g"; git -C "$root" rev-parse --short HEAD; date -u +%F; } > "$dir/$name.run"
+  done
+fi
+
+page="$root/docs/results.md"
+{
+  echo "# Results"
+  echo
+  echo "Written by \`bash scripts/results.sh\` from the JSON lines in \`docs/results/\` (one per trial, as"
+  echo "\`tooluse trials\` wrote them); each section names the command, the commit it ran on and the day."
+  echo "The reasons are the episodes' own. Do not edit this page: run the script."
+  for f in "$dir"/*.jsonl; do
+    [ -e "$f" ] || continue
+    name="$(basename "$f" .jsonl)"
+    echo
+    echo "## $name"
+    echo
+    if [ -f "$dir/$name.run" ]; then
+      mapfile -t run < "$dir/$name.run"
+      echo "\`tooluse ${run[0]}\` at ${run[1]}, ${run[2]}."
+      echo
+    fi
+    "$cli" report "$f" --reasons --picture "$dir/$name.png" | sed "s#^heat map: $root/docs/#heat map: #; s#^\#\#\# #\#\#\# #"
+  done
+} > "$page"
+echo "scripts/results.sh: wrote $page"
+{
+  echo "# Settings"
+  echo
+  echo "Every option \`--set NAME=VALUE\` (and \`set_episode_option\`) can change, with its default and range,"
+  echo "as \`tooluse settings --markdown\` prints it (written by \`bash scripts/results.sh\`)."
+  echo
+  "$cli" settings --markdown
+} > "$root/docs/settings.md"
+echo "scripts/results.sh: wrote $root/docs/settings.md"
