@@ -159,6 +159,10 @@ TEST_CASE("tooluse settings lists the options --set changes, and --set reaches t
   REQUIRE(list.exit_code == 0);
   CHECK_THAT(list.out, Catch::Contains("scoop.sweep") && Catch::Contains("0.05") && Catch::Contains("grains.radius"));
   CHECK_THAT(list.out, !Catch::Contains("cut.pull_length"));
+  CHECK_THAT(list.out, Catch::Contains("perception.min_task_score"));  // perception's options are shared
+  const Run markdown = run("settings --markdown");
+  REQUIRE(markdown.exit_code == 0);
+  CHECK_THAT(markdown.out, Catch::Contains("| `scoop.sweep` | 0.05 | m | 0 to 1 |") && Catch::Contains("| `cut.pull_length` |"));
   SECTION("refused before anything runs") {
     for (const auto& [args, message] : std::vector<std::pair<std::string, std::string>>{
              {"--set no.such=1", "no setting 'no.such'"},
@@ -199,6 +203,10 @@ TEST_CASE("tooluse report counts successes per tool and container", "[cli][skill
   CHECK_THAT(r.out, Catch::Contains("| spatula | 1/2 | 1/1 | 2/3 |"));
   CHECK_THAT(r.out, Catch::Contains("| knife | 0/1 | - | 0/1 |"));
   CHECK_THAT(r.out, Catch::Contains("2 of 4 trials succeeded (50 %)"));
+  CHECK_THAT(r.out, !Catch::Contains("did not succeed"));
+  const Run reasons = run("report cli_results.jsonl --reasons --picture cli_results_map.png");
+  CHECK_THAT(reasons.out, Catch::Contains("Trials that did not succeed:") && Catch::Contains("- spatula / bowl: no reason given") &&
+                              Catch::Contains("- knife / bowl: no reason given"));
   std::ifstream png("cli_results_map.png", std::ios::binary);
   char sig[4] = {};
   png.read(sig, 4);

@@ -6,6 +6,7 @@
 
 #include "tooluse/geometry/collision_shapes.hpp"
 #include "tooluse/geometry/pool.hpp"
+#include "tooluse/episode/rehearsal.hpp"
 #include "tooluse/episode/task.hpp"
 #include "tooluse/perception/block.hpp"
 
