@@ -10,7 +10,9 @@
 using namespace tooluse;
 
 TEST_CASE("a block's centre, long axis and extent come from its scan", "[perception][block]") {
-  const double table_z = 0.72, yaw = 30.0 * std::numbers::pi / 180;
+  const double table_z = 0.72;
+  const double yaw = GENERATE(0.0, 30.0, 55.0, 90.0, 125.0) * std::numbers::pi / 180;
+  INFO("yaw " << yaw);
   const Eigen::Vector3d size(0.128, 0.096, 0.032), centre(0.78, -0.2, table_z);
   Eigen::Affine3d pose = Eigen::Affine3d::Identity();
   pose.translate(centre + Eigen::Vector3d(0, 0, 0.5 * size.z()));

@@ -23,7 +23,10 @@ struct RobotConfig {
   std::string root_link = "base_link";            ///< the controlled chain's root
   std::string hand_link = "r_gripper_tool_frame"; ///< the chain's tip; the tool is held here
   std::string shoulder_link = "r_shoulder_pan_link";  ///< the arm's base: a cut and a scoop aim away from it
-  std::string camera_link = "head_plate_frame";   ///< the head camera's eye
+  std::string camera_link = "head_plate_frame";   ///< the link the head camera is mounted on
+  /// The camera's eye in that link's frame: the bundled URDF has no sensor frames, and the
+  /// episode's scans were measured with the eye 2.6 cm ahead of and 1.3 cm above the head plate.
+  Vector3d camera_offset{0.02587, 0, 0.013375};
   /// Joint positions the camera's eye is read at (others at 0, clamped to their limits).
   std::map<std::string, double> camera_joints{{"torso_lift_joint", 0.2}};
   /// The ready pose's seed, one value per chain variable in the chain's order.
@@ -45,16 +48,17 @@ struct RobotSetup {
   std::vector<std::string> arm_links;         ///< a link at every moving joint and the hand (pictures)
   Eigen::Isometry3d world_T_root = Eigen::Isometry3d::Identity();  ///< footprint → chain root
   Vector3d world_p_shoulder = Vector3d::Zero();  ///< the shoulder link's origin, joints at 0
-  Vector3d world_p_camera = Vector3d::Zero();    ///< the camera link's origin at `camera_joints`
+  Vector3d world_p_camera = Vector3d::Zero();    ///< the camera's eye at `camera_joints`
 
   int dof() const { return chain.dof(); }
   const std::string& hand() const { return config.hand_link; }
 };
 
 namespace detail {
-/// A link's origin in the footprint frame with the named joints at the given positions.
+/// A point of a link (its origin by default) in the footprint frame with the named joints at the
+/// given positions.
 inline Vector3d origin_at(const kinematics::RobotModel& model, const std::string& from, const std::string& link,
-                          const std::map<std::string, double>& joints) {
+                          const std::map<std::string, double>& joints, const Vector3d& link_p = Vector3d::Zero()) {
   const kinematics::Chain c = kinematics::Chain::build(model, from, link);
   Eigen::VectorXd q = Eigen::VectorXd::Zero(c.dof());
   for (int i = 0; i < c.dof(); ++i) {
@@ -66,7 +70,7 @@ inline Vector3d origin_at(const kinematics::RobotModel& model, const std::string
   }
   kinematics::ChainData<double> fk(c);
   kinematics::forward_kinematics(c, q, fk);
-  return fk.tip.world_p;
+  return fk.tip.world_p + fk.tip.world_R * link_p;
 }
 }  // namespace detail
 
@@ -97,7 +101,7 @@ inline RobotSetup make_robot_setup(kinematics::RobotModel model, RobotConfig con
   s.arm_links.push_back(config.hand_link);
   s.world_T_root = kinematics::Chain::build(m, config.footprint_link, config.root_link).last_T_tip();
   s.world_p_shoulder = detail::origin_at(m, config.footprint_link, config.shoulder_link, {});
-  s.world_p_camera = detail::origin_at(m, config.footprint_link, config.camera_link, config.camera_joints);
+  s.world_p_camera = detail::origin_at(m, config.footprint_link, config.camera_link, config.camera_joints, config.camera_offset);
   s.model = std::move(shared);
   s.config = std::move(config);
   return s;

@@ -1,8 +1,11 @@
 #pragma once
 // A block of material lying on a table, from a cloud of it: where it is, which way it is long,
 // how long, wide and tall. What a cut needs to know of its material.
-#include <Eigen/Eigenvalues>
+#include <Eigen/Core>
 #include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <vector>
 #include <string>
 
 #include "tooluse/core/error.hpp"
@@ -17,42 +20,61 @@ struct BlockModel {
   int points = 0;                         ///< of the cloud above the table
 };
 
-/// The block seen in `cloud` (any frame with z up): the points higher than `table_z + min_height`,
-/// their horizontal principal axes and their ranges along them. Refused naming the problem when
-/// too few points are above the table or they are not finite.
+namespace detail {
+/// The value below which a fraction `q` of `v` lies (v is reordered).
+inline double quantile(std::vector<double>& v, double q) {
+  const auto k = static_cast<std::ptrdiff_t>(std::lround(q * static_cast<double>(v.size() - 1)));
+  std::nth_element(v.begin(), v.begin() + k, v.end());
+  return v[static_cast<std::size_t>(k)];
+}
+}  // namespace detail
+
+/// The block seen in `cloud` (any frame with z up): the points higher than `table_z + min_height`
+/// and the smallest rectangle that holds their footprint (searched over headings in 0.5° steps;
+/// sides from the 0.5 and 99.5 % quantiles, so a few noisy points do not widen it); the height is
+/// the 99.5 % quantile above the table. Oblique views see the sides of the block too, and their
+/// uneven sampling tilts principal axes by degrees; the rectangle does not depend on the density.
+/// Refused naming the problem when too few points are above the table or one is not finite.
 inline BlockModel perceive_block(const Eigen::Ref<const Points3>& cloud, double table_z, double min_height = 0.002) {
-  std::vector<Eigen::Index> above;
+  std::vector<Eigen::Vector2d> footprint;
+  std::vector<double> heights;
   for (Eigen::Index i = 0; i < cloud.cols(); ++i) {
     if (!cloud.col(i).allFinite()) throw Error("the block's cloud has a non-finite point (" + std::to_string(i) + ")");
-    if (cloud(2, i) > table_z + min_height) above.push_back(i);
+    if (cloud(2, i) > table_z + min_height) footprint.push_back(cloud.col(i).head<2>()), heights.push_back(cloud(2, i) - table_z);
   }
-  if (above.size() < 10) throw Error("the block is not seen: " + std::to_string(above.size()) + " points above the table");
-  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
-  for (const auto i : above) mean += cloud.col(i).head<2>();
-  mean /= static_cast<double>(above.size());
-  Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();
-  double top = table_z;
-  for (const auto i : above) {
-    const Eigen::Vector2d d = cloud.col(i).head<2>() - mean;
-    covariance += d * d.transpose();
-    top = std::max(top, cloud(2, i));
+  if (footprint.size() < 10) throw Error("the block is not seen: " + std::to_string(footprint.size()) + " points above the table");
+  const double trim = 0.005;
+  std::vector<double> along(footprint.size()), across(footprint.size());
+  auto sides = [&](const Eigen::Vector2d& u, Eigen::Vector4d& out) {  // lo_u, hi_u, lo_v, hi_v
+    const Eigen::Vector2d v(-u.y(), u.x());
+    for (std::size_t k = 0; k < footprint.size(); ++k) along[k] = footprint[k].dot(u), across[k] = footprint[k].dot(v);
+    out << detail::quantile(along, trim), detail::quantile(along, 1 - trim), detail::quantile(across, trim), detail::quantile(across, 1 - trim);
+  };
+  Eigen::Vector2d best_u = Eigen::Vector2d::UnitX();
+  Eigen::Vector4d best;
+  double best_area = HUGE_VAL;
+  for (int step = 0; step < 180; ++step) {  // a rectangle repeats every 90°
+    const double a = step * 0.5 * std::numbers::pi / 180;
+    const Eigen::Vector2d u(std::cos(a), std::sin(a));
+    Eigen::Vector4d r;
+    sides(u, r);
+    const double area = (r[1] - r[0]) * (r[3] - r[2]);
+    if (area < best_area) best_area = area, best_u = u, best = r;
   }
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eigen(covariance);
-  const Eigen::Vector2d major = eigen.eigenvectors().col(1), minor(-major.y(), major.x());
-  double lo_major = HUGE_VAL, hi_major = -HUGE_VAL, lo_minor = HUGE_VAL, hi_minor = -HUGE_VAL;
-  for (const auto i : above) {
-    const Eigen::Vector2d d = cloud.col(i).head<2>() - mean;
-    lo_major = std::min(lo_major, d.dot(major)), hi_major = std::max(hi_major, d.dot(major));
-    lo_minor = std::min(lo_minor, d.dot(minor)), hi_minor = std::max(hi_minor, d.dot(minor));
+  Eigen::Vector2d u = best_u, v(-u.y(), u.x());
+  if (best[3] - best[2] > best[1] - best[0]) {  // the long side is across: turn by 90°
+    std::swap(u, v);
+    v = -v;
+    sides(u, best);
   }
   BlockModel b;
-  const Eigen::Vector2d middle = mean + 0.5 * (lo_major + hi_major) * major + 0.5 * (lo_minor + hi_minor) * minor;
+  const Eigen::Vector2d middle = 0.5 * (best[0] + best[1]) * u + 0.5 * (best[2] + best[3]) * Eigen::Vector2d(-u.y(), u.x());
   b.centre = Vector3(middle.x(), middle.y(), table_z);
-  b.long_axis = Vector3(major.x(), major.y(), 0);
-  b.length = hi_major - lo_major;
-  b.width = hi_minor - lo_minor;
-  b.height = top - table_z;
-  b.points = static_cast<int>(above.size());
+  b.long_axis = Vector3(u.x(), u.y(), 0);
+  b.length = best[1] - best[0];
+  b.width = best[3] - best[2];
+  b.height = detail::quantile(heights, 1 - trim);
+  b.points = static_cast<int>(footprint.size());
   return b;
 }
 
