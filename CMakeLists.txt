@@ -12,6 +12,7 @@ option(TOOLUSE_BUILD_TESTS "Build the test suite" ${PROJECT_IS_TOP_LEVEL})
 option(TOOLUSE_BUILD_BENCHMARKS "Build the Google Benchmark binaries" ${PROJECT_IS_TOP_LEVEL})
 option(TOOLUSE_BUILD_EXAMPLES "Build the examples" ${PROJECT_IS_TOP_LEVEL})
 option(TOOLUSE_BUILD_APPS "Build the tooluse command-line program and the demo" ${PROJECT_IS_TOP_LEVEL})
+option(TOOLUSE_BUILD_COMPILED "Build tooluse::compiled: the perception pipeline and the bundled episodes compiled once (header-only use needs none of it)" ON)
 option(TOOLUSE_SANITIZE "Build the project's own binaries with ASan + UBSan" OFF)
 set(TOOLUSE_ASSETS_DIR "${PROJECT_SOURCE_DIR}/../shared/assets" CACHE PATH
     "Folder with the PR2 URDF and the YCB objects; tests that need it register only when it exists")
@@ -66,6 +67,16 @@ target_link_libraries(tooluse_io INTERFACE tooluse_core nlohmann_json::nlohmann_
 add_library(tooluse_episode INTERFACE)
 target_link_libraries(tooluse_episode INTERFACE tooluse_skills tooluse_sim tooluse_io)
 
+# The compiled mode (core/compiled.hpp): the heaviest entry points built once, for programs that
+# would otherwise compile them in every translation unit. Its users get TOOLUSE_COMPILED.
+if(TOOLUSE_BUILD_COMPILED)
+  add_library(tooluse_compiled STATIC src/perception.cpp src/episode.cpp src/episode_scrape.cpp src/episode_scoop.cpp src/episode_cut.cpp)
+  target_link_libraries(tooluse_compiled PUBLIC tooluse_episode)
+  target_compile_definitions(tooluse_compiled PUBLIC TOOLUSE_COMPILED)
+  set_target_properties(tooluse_compiled PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME compiled)
+  add_library(tooluse::compiled ALIAS tooluse_compiled)
+endif()
+
 add_library(tooluse_tooluse INTERFACE)
 foreach(c IN LISTS tooluse_components)
   set_target_properties(tooluse_${c} PROPERTIES EXPORT_NAME ${c})
@@ -95,6 +106,17 @@ if(TOOLUSE_HAVE_LLD)
 endif()
 target_compile_definitions(tooluse_build_flags INTERFACE
   TOOLUSE_ASSETS_DIR="${TOOLUSE_ASSETS_DIR}" TOOLUSE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+if(TARGET tooluse_compiled)  # the flags, not a link to tooluse_build_flags: that is not exported
+  target_compile_options(tooluse_compiled PRIVATE $<TARGET_PROPERTY:tooluse_build_flags,INTERFACE_COMPILE_OPTIONS>)
+  target_compile_definitions(tooluse_compiled PRIVATE $<TARGET_PROPERTY:tooluse_build_flags,INTERFACE_COMPILE_DEFINITIONS>)
+endif()
+# The target the project's own programs, tests and examples take the pipeline and the episodes
+# from: the compiled mode when it is built.
+if(TOOLUSE_BUILD_COMPILED)
+  set(TOOLUSE_PIPELINE_LIB tooluse::compiled)
+else()
+  set(TOOLUSE_PIPELINE_LIB tooluse::episode)
+endif()
 
 if(TOOLUSE_BUILD_APPS)
   add_subdirectory(apps)
@@ -113,8 +135,14 @@ endif()
 # ---------------------------------------------------------------------------------------------
 # Install: headers, the exported targets, the config with one find_dependency block a component.
 install(DIRECTORY include/tooluse DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(TARGETS tooluse_tooluse tooluse_core tooluse_fit tooluse_perception tooluse_kinematics
-        tooluse_sim tooluse_mesh tooluse_io tooluse_skills tooluse_episode EXPORT tooluseTargets)
+set(tooluse_installed_targets tooluse_tooluse tooluse_core tooluse_fit tooluse_perception tooluse_kinematics
+    tooluse_sim tooluse_mesh tooluse_io tooluse_skills tooluse_episode)
+set(TOOLUSE_COMPILED_COMPONENT "")
+if(TARGET tooluse_compiled)
+  list(APPEND tooluse_installed_targets tooluse_compiled)
+  set(TOOLUSE_COMPILED_COMPONENT compiled)
+endif()
+install(TARGETS ${tooluse_installed_targets} EXPORT tooluseTargets)
 set(tooluse_cmake_dir ${CMAKE_INSTALL_DATADIR}/cmake/tooluse)
 install(EXPORT tooluseTargets NAMESPACE tooluse:: DESTINATION ${tooluse_cmake_dir})
 configure_package_config_file(cmake/tooluseConfig.cmake.in

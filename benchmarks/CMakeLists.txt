@@ -20,7 +20,7 @@ target_link_libraries(bench_sim PRIVATE tooluse::sim tooluse::kinematics benchma
 target_include_directories(bench_sim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
 add_executable(bench_perception perception.bench.cpp)
-target_link_libraries(bench_perception PRIVATE tooluse::perception tooluse::mesh benchmark::benchmark tooluse_build_flags)
+target_link_libraries(bench_perception PRIVATE ${TOOLUSE_PIPELINE_LIB} tooluse::mesh benchmark::benchmark tooluse_build_flags)
 
 add_executable(bench_episode episode.bench.cpp)
-target_link_libraries(bench_episode PRIVATE tooluse::episode benchmark::benchmark tooluse_build_flags)
+target_link_libraries(bench_episode PRIVATE ${TOOLUSE_PIPELINE_LIB} benchmark::benchmark tooluse_build_flags)

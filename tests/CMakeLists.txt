@@ -33,9 +33,9 @@ tooluse_add_test(NAME test_perception_geometry SOURCES perception/geometry.test.
 tooluse_add_test(NAME test_perception_tools SOURCES perception/tool_features.test.cpp LINK tooluse::perception)
 tooluse_add_test(NAME test_perception_containers SOURCES perception/container_features.test.cpp LINK tooluse::perception)
 tooluse_add_test(NAME test_perception_assets SOURCES perception/ycb.test.cpp LINK tooluse::perception tooluse::mesh ASSETS)
-tooluse_add_test(NAME test_episode SOURCES episode/episode.test.cpp episode/outputs.test.cpp episode/robot.test.cpp LINK tooluse::episode)
+tooluse_add_test(NAME test_episode SOURCES episode/episode.test.cpp episode/outputs.test.cpp episode/robot.test.cpp LINK ${TOOLUSE_PIPELINE_LIB})
 if(NOT TOOLUSE_SANITIZE)  # test_episode covers the same code under the sanitizers; these add heavier meshes
-  tooluse_add_test(NAME test_episode_assets SOURCES episode/ycb_episodes.test.cpp episode/real_pr2_setup.test.cpp LINK tooluse::episode tooluse::mesh ASSETS)
+  tooluse_add_test(NAME test_episode_assets SOURCES episode/ycb_episodes.test.cpp episode/real_pr2_setup.test.cpp LINK ${TOOLUSE_PIPELINE_LIB} tooluse::mesh ASSETS)
 endif()
 
 # Kinematics against KDL (a test-only oracle) and the expression language against finite
@@ -65,7 +65,7 @@ set_tests_properties(expr_misuse_is_explained PROPERTIES LABELS "build" TIMEOUT 
   PASS_REGULAR_EXPRESSION "adds two expressions with the same number of rows")
 # A task type missing a required member is refused at compile time by the EpisodeTask concept.
 add_executable(tooluse_task_misuse EXCLUDE_FROM_ALL episode/misuse/incomplete_task.cpp)
-target_link_libraries(tooluse_task_misuse PRIVATE tooluse::episode)
+target_link_libraries(tooluse_task_misuse PRIVATE ${TOOLUSE_PIPELINE_LIB})
 add_test(NAME incomplete_task_is_refused
          COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target tooluse_task_misuse)
 set_tests_properties(incomplete_task_is_refused PROPERTIES LABELS "build" TIMEOUT 600 PASS_REGULAR_EXPRESSION "EpisodeTask<")
@@ -96,7 +96,10 @@ endif()
 if(NOT TOOLUSE_SANITIZE)
 # Every public header compiles on its own against its own component's target only (so that a
 # dependency its component does not name shows): one generated translation unit per header, one
-# object library per component.
+# object library per component. They compile in the compiled mode (TOOLUSE_COMPILED), where a
+# header that declares entry points does not pull in their definitions, so a header that leans on
+# what a definition happens to include fails here. Each `*-inl.hpp` (the definitions, which
+# header-only use appends to its header) is checked on its own, header-only.
 file(GLOB_RECURSE tooluse_public_headers RELATIVE "${PROJECT_SOURCE_DIR}/include"
      CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/include/tooluse/*.hpp")
 function(tooluse_header_component header out)
@@ -129,6 +132,9 @@ foreach(header IN LISTS tooluse_public_headers)
   set(tu "${CMAKE_CURRENT_BINARY_DIR}/headers/${id}.cpp")
   file(CONFIGURE OUTPUT "${tu}" CONTENT "#include <${header}>\n#include <${header}>  // and twice: include guards\n")
   tooluse_header_component("${header}" group)
+  if(header MATCHES "-inl[.]hpp$")
+    set(group ${group}_definitions)  # header-only, as users get them: inline, compiled at no cost
+  endif()
   list(APPEND header_sources_${group} "${tu}")
   list(APPEND header_groups ${group})
 endforeach()
@@ -136,10 +142,14 @@ list(REMOVE_DUPLICATES header_groups)
 set(header_check_targets "")
 foreach(group IN LISTS header_groups)
   add_library(tooluse_header_check_${group} OBJECT ${header_sources_${group}})
-  if(group STREQUAL "io_perception")
+  string(REGEX REPLACE "_definitions$" "" component ${group})
+  if(component STREQUAL "io_perception")
     target_link_libraries(tooluse_header_check_${group} PRIVATE tooluse::io tooluse::perception tooluse_build_flags)
   else()
-    target_link_libraries(tooluse_header_check_${group} PRIVATE tooluse::${group} tooluse_build_flags)
+    target_link_libraries(tooluse_header_check_${group} PRIVATE tooluse::${component} tooluse_build_flags)
+  endif()
+  if(NOT group MATCHES "_definitions$")
+    target_compile_definitions(tooluse_header_check_${group} PRIVATE TOOLUSE_COMPILED)
   endif()
   list(APPEND header_check_targets tooluse_header_check_${group})
 endforeach()
@@ -160,7 +170,7 @@ if(NOT TOOLUSE_CONSUMER_CXX)
 endif()
 add_test(NAME consumer_find_package
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
-                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer -DCXX=${TOOLUSE_CONSUMER_CXX}
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer -DCXX=${TOOLUSE_CONSUMER_CXX} -DCOMPILED=${TOOLUSE_BUILD_COMPILED}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
 set_tests_properties(consumer_find_package PROPERTIES LABELS "install" TIMEOUT 900)
 endif()

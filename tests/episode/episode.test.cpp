@@ -5,8 +5,12 @@
 #include <numbers>
 
 #include "tooluse/episode/json.hpp"
+#include "tooluse/episode/rehearsal.hpp"
 #include "tooluse/episode/settings.hpp"
 #include "tooluse/episode/episode.hpp"
+#include "tooluse/kinematics/urdf.hpp"
+#include "tooluse/perception/pipeline.hpp"
+#include "tooluse/robots/pr2.hpp"
 #undef CHECK
 #include <catch2/catch.hpp>
 #include <optional>

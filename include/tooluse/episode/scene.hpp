@@ -9,8 +9,8 @@
 
 #include "tooluse/geometry/kitchen.hpp"
 #include "tooluse/geometry/scanner.hpp"
-#include "tooluse/perception/pipeline.hpp"
-#include "tooluse/sim/materials.hpp"
+#include "tooluse/perception/types.hpp"
+#include "tooluse/sim/material_options.hpp"
 #include "tooluse/sim/recording.hpp"
 #include "tooluse/skills/cut.hpp"
 #include "tooluse/skills/scoop.hpp"

@@ -31,6 +31,8 @@
 
 #include "tooluse/episode/robot.hpp"
 #include "tooluse/episode/scene.hpp"
+#include "tooluse/perception/pipeline.hpp"
+#include "tooluse/sim/materials.hpp"
 #include "tooluse/sim/robot.hpp"
 
 namespace tooluse::episode {

@@ -7,8 +7,8 @@
 #include <optional>
 
 #include "tooluse/io/fit_json.hpp"
-#include "tooluse/perception/container.hpp"
-#include "tooluse/perception/tool.hpp"
+#include "tooluse/perception/container_queries.hpp"
+#include "tooluse/perception/types.hpp"
 
 namespace tooluse::perception {
 

@@ -6,8 +6,8 @@
 #include <vector>
 
 #include "tooluse/io/picture.hpp"
-#include "tooluse/perception/container.hpp"
-#include "tooluse/perception/tool.hpp"
+#include "tooluse/perception/container_queries.hpp"
+#include "tooluse/perception/types.hpp"
 #include "tooluse/superquadric/sampling.hpp"
 
 namespace tooluse::perception {

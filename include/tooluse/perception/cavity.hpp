@@ -14,18 +14,9 @@
 
 #include "tooluse/core/error.hpp"
 #include "tooluse/geometry/points.hpp"
+#include "tooluse/perception/types.hpp"
 
 namespace tooluse::perception {
-
-struct Cavity {
-  Vector3 up = Vector3::UnitZ();
-  double volume = 0;      ///< cubic metres held
-  double max_depth = 0;   ///< deepest water (metres)
-  double wet_area = 0;    ///< square metres under water deeper than a third of the deepest
-  double footprint = 0;   ///< square metres of cells with points
-  double spill_height = 0;  ///< the water level at the deepest point, along `up` from the origin
-  Vector3 deepest = Vector3::Zero();  ///< the surface point under the deepest water
-};
 
 /// `cell` is the raster size (a few times the point spacing). Cells without points inside the
 /// surface's outline hold water down to the lowest point seen: a hole in a partial scan does not
@@ -122,13 +113,6 @@ inline Cavity cavity_along(const Eigen::Ref<const Points3>& points, const Vector
     if (d > deepest / 3) out.wet_area += size * size;
   return out;
 }
-
-/// A cone of directions: its unit axis and half-angle (radians). The default admits every direction.
-struct DirectionCone {
-  Vector3 axis = Vector3::UnitZ();
-  double half_angle = std::numbers::pi;
-  bool admits(const Vector3& d) const { return axis.dot(d.normalized()) >= std::cos(half_angle) - 1e-12; }
-};
 
 /// The turn in which the cloud holds the most: the best of `candidates` (and their opposites),
 /// then a local search of a few degrees around it. `candidates` are directions, one per column.

@@ -17,60 +17,12 @@
 #include "tooluse/geometry/pca.hpp"
 #include "tooluse/perception/cavity.hpp"
 #include "tooluse/superquadric/fit.hpp"
+#include "tooluse/perception/container_queries.hpp"
+#include "tooluse/perception/types.hpp"
 
 namespace tooluse::perception {
 
-/// A superellipse |u/a|^(2/ε) + |v/b|^(2/ε) = 1 in the rim plane; a circle when a = b, ε = 1.
-struct Rim {
-  Vector3 centre = Vector3::Zero();          ///< the aperture centre, at the rim's height
-  Vector3 normal = Vector3::UnitZ();         ///< the opening axis
-  Vector3 major_direction = Vector3::UnitX();  ///< in the plane, along a
-  double a = 0, b = 0, exponent = 1;
-  double rms = 0;                            ///< radial residual of the rim points (metres)
-  int points = 0;                            ///< rim points used
-  double coverage = 0;                       ///< fraction of the 36 angular sectors with rim points
-  bool circle = true;                        ///< a circle was fitted (too little coverage, or no better)
-  double radius() const { return 0.5 * (a + b); }
-  /// The rim point at parameter t (radians).
-  Vector3 at(double t) const {
-    const double c = std::cos(t), s = std::sin(t);
-    const double u = a * std::copysign(std::pow(std::abs(c), exponent), c), v = b * std::copysign(std::pow(std::abs(s), exponent), s);
-    return centre + u * major_direction + v * normal.cross(major_direction);
-  }
-};
-
-struct ContainerModel {
-  Points3 points;
-  double voxel_size = 0, diagonal = 0;
-  Cavity cavity;               ///< along the opening axis
-  Rim rim;
-  double depth = 0;            ///< from the rim down to the inner bottom
-  Vector3 bottom = Vector3::Zero();  ///< the inner bottom under the aperture centre
-  double depth_confidence = 0;
-  bool depth_is_lower_bound = false;  ///< the inner bottom was not seen: `depth` is only a bound from below
-  std::optional<superquadric::FitResult> shape;  ///< the superparaboloid fitted to the whole cloud
-  std::vector<std::string> warnings;
-};
-
-struct ContainerOptions {
-  double cavity_cell_voxels = 2.5;
-  double rim_band_voxels = 1.0;   ///< thickness of the top band taken as the rim
-  /// Where the opening may face, in the cloud's frame. Every direction by default (a cloud stored
-  /// upside down or on its side works); a container known to stand upright sets a cone about its
-  /// up, so the scanned front half of a tall jug is not read as a trough lying on its back.
-  DirectionCone opening_within{};
-  bool fit_shape = true;          ///< also fit a superparaboloid (the classic container model)
-  superquadric::FitOptions shape_fit{.model = superquadric::ModelChoice::superparaboloid, .max_explore_points = 150,
-                                     .max_final_points = 600};
-};
-
 namespace detail {
-inline double percentile_of(std::vector<double> v, double q) {
-  if (v.empty()) return 0;
-  const std::size_t k = std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5));
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
-  return v[k];
-}
 
 /// Circle through 2-D points: algebraic start, then Gauss-Newton on the geometric distance.
 inline Eigen::Vector3d fit_circle(const std::vector<Eigen::Vector2d>& p) {
@@ -328,67 +280,5 @@ inline ContainerModel build_container_model(const Points3& points, double voxel_
   return m;
 }
 
-/// The most the container's depth can be: from the rim down to the lowest point of its cloud (an
-/// inner bottom lies no lower than the outside seen). The bound that matters when the bottom was
-/// hidden (`depth_is_lower_bound`).
-inline double depth_bound(const ContainerModel& container) {
-  const Vector3 up = container.rim.normal.normalized();
-  double deepest = container.depth;
-  for (Eigen::Index i = 0; i < container.points.cols(); ++i) deepest = std::max(deepest, -up.dot(container.points.col(i) - container.rim.centre));
-  return deepest;
-}
-
-/// How far below the rim the contents' surface lies, from a cloud taken with the contents in
-/// (the container's model and the cloud in one frame): the median height of the points seen
-/// through the middle of the aperture (within `inner_fraction` of the rim's smaller semi-axis),
-/// where only the contents or the bottom can be, never the wall. The bottom's depth when the
-/// container is empty; negative when the contents are heaped above the rim; nullopt when fewer
-/// than `min_points` are seen there (a mouth too narrow for the camera's angle).
-inline std::optional<double> contents_depth(const ContainerModel& container, const Points3& cloud, double inner_fraction = 0.6,
-                                            int min_points = 10) {
-  if (!cloud.allFinite()) throw Error("contents_depth: the cloud has a non-finite point");
-  if (!(inner_fraction > 0 && inner_fraction <= 1)) throw Error("contents_depth: inner_fraction must be in (0, 1]");
-  const Rim& r = container.rim;
-  const Vector3 up = r.normal.normalized();
-  const double reach = inner_fraction * std::min(r.a, r.b);
-  // a hidden bottom gives only a lower bound on the depth: contents may lie below it
-  const double deepest = container.depth_is_lower_bound ? depth_bound(container) : container.depth;
-  std::vector<double> heights;
-  for (Eigen::Index i = 0; i < cloud.cols(); ++i) {
-    const Vector3 d = cloud.col(i) - r.centre;
-    const double h = up.dot(d);
-    // above the rim only as high as a heap could stand: the arm or a tool over the opening is not contents
-    if ((d - h * up).norm() < reach && h > -(deepest + 3 * container.voxel_size) && h < r.radius()) heights.push_back(h);
-  }
-  if (static_cast<int>(heights.size()) < min_points) return std::nullopt;
-  return -detail::percentile_of(std::move(heights), 0.5);
-}
-
-/// The rim point nearest `query` (measured in the rim's plane; any point works, inside or out).
-inline Vector3 edge_point(const ContainerModel& container, const Vector3& query) {
-  if (!query.allFinite()) throw Error("edge_point query must be finite");
-  const Rim& r = container.rim;
-  const Vector3 d = query - r.centre;
-  const Vector3 in_plane = d - d.dot(r.normal) * r.normal;
-  if (in_plane.norm() < 1e-9) return r.at(0.0);
-  const Vector3 q = r.centre + in_plane;
-  constexpr int kSamples = 720;
-  double best_t = 0, best = 1e300;
-  for (int k = 0; k < kSamples; ++k) {
-    const double t = 2 * std::numbers::pi * k / kSamples;
-    const double dist = (r.at(t) - q).squaredNorm();
-    if (dist < best) {
-      best = dist;
-      best_t = t;
-    }
-  }
-  double lo = best_t - 2 * std::numbers::pi / kSamples, hi = best_t + 2 * std::numbers::pi / kSamples;
-  for (int it = 0; it < 40; ++it) {  // golden section on the bracketing interval
-    const double m1 = hi - 0.618033988749895 * (hi - lo), m2 = lo + 0.618033988749895 * (hi - lo);
-    if ((r.at(m1) - q).squaredNorm() < (r.at(m2) - q).squaredNorm()) hi = m2;
-    else lo = m1;
-  }
-  return r.at(0.5 * (lo + hi));
-}
 
 }  // namespace tooluse::perception

@@ -13,14 +13,9 @@
 
 #include "tooluse/perception/preprocess.hpp"
 #include "tooluse/perception/slicing.hpp"
+#include "tooluse/perception/types.hpp"
 
 namespace tooluse::perception {
-
-struct LccpParameters {
-  double seed_voxels = 6;          ///< supervoxel seed spacing, in voxels of the prepared cloud
-  double concavity_degrees = 10;   ///< seams sharper than this are cuts
-  double normal_importance = 4;
-};
 
 /// Labels 0..k-1 (by decreasing size) from LCCP, with pieces below `min_part_fraction` merged into
 /// their nearest larger neighbour and at most `max_parts` kept the same way.

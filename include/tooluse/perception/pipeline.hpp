@@ -1,65 +1,20 @@
 #pragma once
-// From a raw cloud to features in one call: preprocess, segment, fit, extract.
-#include <chrono>
-
-#include "tooluse/perception/container.hpp"
-#include "tooluse/perception/preprocess.hpp"
-#include "tooluse/perception/segment.hpp"
-#include "tooluse/perception/tool.hpp"
+// From a raw cloud to features in one call: preprocess, segment, fit, extract. The stages are
+// in preprocess.hpp, segment.hpp, tool.hpp and container.hpp; this header declares the two
+// calls and their results only (see core/compiled.hpp).
+#include "tooluse/core/compiled.hpp"
+#include "tooluse/perception/types.hpp"
 
 namespace tooluse::perception {
 
-struct PerceptionOptions {
-  PreprocessOptions preprocess{};
-  /// Containers keep every voxel: their depth is read under the aperture, where a coarser grid
-  /// blurs the inner bottom into the walls.
-  PreprocessOptions container_preprocess{.max_voxels = 0};
-  SegmentOptions segment{};
-  ToolModelOptions tool_model{};
-  ToolFeatureOptions tool_features{};
-  ContainerOptions container{};
-};
+/// A tool's cloud to its parts, their superquadrics and its features for `task`.
+TOOLUSE_INLINE ToolPerception perceive_tool(const Eigen::Ref<const Points3>& raw, Task task, const PerceptionOptions& options = {});
 
-struct ToolPerception {
-  PreparedCloud cloud;
-  Segmentation segmentation;
-  ToolModel model;
-  ToolFeatures features;
-  std::vector<std::string> warnings;  ///< from every stage
-  double time_ms = 0;
-};
-
-struct ContainerPerception {
-  PreparedCloud cloud;
-  ContainerModel model;
-  std::vector<std::string> warnings;
-  double time_ms = 0;
-};
-
-inline ToolPerception perceive_tool(const Eigen::Ref<const Points3>& raw, Task task, const PerceptionOptions& options = {}) {
-  const auto started = std::chrono::steady_clock::now();
-  ToolPerception out;
-  out.cloud = preprocess(raw, options.preprocess);
-  out.segmentation = segment_parts(out.cloud, options.segment);
-  out.model = build_tool_model(out.cloud.points, out.segmentation.labels, out.cloud.voxel_size, options.tool_model);
-  out.model.segmentation = out.segmentation.method;
-  out.features = tool_features(out.model, task, options.tool_features);
-  out.warnings = out.cloud.warnings;
-  out.warnings.insert(out.warnings.end(), out.model.warnings.begin(), out.model.warnings.end());
-  if (!out.features.usable) out.warnings.push_back(out.features.reason);
-  out.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count();
-  return out;
-}
-
-inline ContainerPerception perceive_container(const Eigen::Ref<const Points3>& raw, const PerceptionOptions& options = {}) {
-  const auto started = std::chrono::steady_clock::now();
-  ContainerPerception out;
-  out.cloud = preprocess(raw, options.container_preprocess);
-  out.model = build_container_model(out.cloud.points, out.cloud.voxel_size, options.container);
-  out.warnings = out.cloud.warnings;
-  out.warnings.insert(out.warnings.end(), out.model.warnings.begin(), out.model.warnings.end());
-  out.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count();
-  return out;
-}
+/// A container's cloud to its model: opening axis, rim, depth and (optionally) a superparaboloid.
+TOOLUSE_INLINE ContainerPerception perceive_container(const Eigen::Ref<const Points3>& raw, const PerceptionOptions& options = {});
 
 }  // namespace tooluse::perception
+
+#ifndef TOOLUSE_COMPILED
+#include "tooluse/perception/pipeline-inl.hpp"
+#endif

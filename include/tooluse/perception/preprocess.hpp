@@ -17,29 +17,9 @@
 
 #include "tooluse/core/error.hpp"
 #include "tooluse/geometry/points.hpp"
+#include "tooluse/perception/types.hpp"
 
 namespace tooluse::perception {
-
-struct PreprocessOptions {
-  double voxel_size = 0;                 ///< metres; 0: the extent's diagonal / voxels_per_diagonal
-  double voxels_per_diagonal = 90;
-  int max_voxels = 2500;                 ///< with an automatic voxel size, coarsen it once to stay near this (0: no cap)
-  bool remove_outliers = true;
-  int outlier_neighbours = 12;
-  double outlier_std_ratio = 2.5;
-  int normal_neighbours = 12;
-  std::optional<Vector3> viewpoint{};    ///< orient normals towards it (single-view scans)
-  int min_points = 30;                   ///< fewer than this after cleaning is an error
-};
-
-struct PreparedCloud {
-  Points3 points;   ///< cleaned and voxelised
-  Points3 normals;  ///< unit, oriented outwards (or towards the viewpoint)
-  double voxel_size = 0;
-  double diagonal = 0;  ///< of the input's bounding box, after outlier removal
-  Eigen::Index input_points = 0, outliers_removed = 0;
-  std::vector<std::string> warnings;
-};
 
 /// Everyday objects handled by a robot are 1 cm to 1.5 m across. Returns a warning for clouds
 /// that look like millimetres or are off by ten; throws for sizes no unit mistake explains.

@@ -14,37 +14,9 @@
 #include "tooluse/perception/lccp.hpp"
 #include "tooluse/perception/slicing.hpp"
 #include "tooluse/superquadric/fit.hpp"
+#include "tooluse/perception/types.hpp"
 
 namespace tooluse::perception {
-
-struct SegmentOptions {
-  int max_parts = 5;          ///< for LCCP
-  int max_slices = 3;         ///< parts along an axis
-  double min_part_fraction = 0.05;
-  bool use_lccp = true;
-  std::vector<LccpParameters> lccp_grid{{8, 15, 4}};
-  SlicingOptions slicing{.bins = 60};
-  bool refine_boundaries = true;
-  bool merge_when_unsplit = true;  ///< merge LCCP's pieces by fit when no candidate splits the tool
-  double part_price = 0.002;     ///< added to the score per part beyond the first, times the diagonal
-  double residual_cap = 0.03;    ///< a point's radial distance counts at most this, times the diagonal
-  superquadric::FitOptions scoring_fit{.max_explore_points = 60, .max_final_points = 150, .similarity_switching = false};
-};
-
-struct SegmentationCandidate {
-  Labels labels;
-  int parts = 0;
-  std::string method;   ///< "lccp(seed, concavity)" or "slicing(axis k)"
-  double score = 0;     ///< lower is better (metres)
-};
-
-struct Segmentation {
-  Labels labels;
-  int parts = 0;
-  std::string method;
-  double score = 0;
-  std::vector<SegmentationCandidate> candidates;  ///< every one considered, in the order tried
-};
 
 namespace detail {
 /// Renumbers labels 0..k-1 by first appearance; returns k.

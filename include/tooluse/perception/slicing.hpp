@@ -10,17 +10,9 @@
 #include <vector>
 
 #include "tooluse/geometry/pca.hpp"
+#include "tooluse/perception/types.hpp"
 
 namespace tooluse::perception {
-
-/// Part labels 0..k-1 of every point, ordered along the axis.
-using Labels = std::vector<int>;
-
-struct SlicingOptions {
-  int bins = 40;
-  int min_bins_per_part = 2;
-  double min_part_fraction = 0.05;
-};
 
 /// For each part count 1..max_parts, the best cut of `points` along `axis` (through the
 /// centroid). Fewer results when the cloud cannot be cut into that many parts of the minimum size.

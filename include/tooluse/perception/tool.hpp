@@ -20,45 +20,9 @@
 #include "tooluse/perception/cavity.hpp"
 #include "tooluse/perception/slicing.hpp"
 #include "tooluse/superquadric/fit.hpp"
+#include "tooluse/perception/types.hpp"
 
 namespace tooluse::perception {
-
-/// A value with how sure perception is of it (0..1) and the part it came from (−1: the whole tool).
-template <class T>
-struct Feature {
-  T value{};
-  double confidence = 0;
-  int part = -1;
-};
-
-struct ToolPart {
-  std::vector<int> points;      ///< indices into ToolModel::points
-  PrincipalAxes axes;           ///< of the part's points
-  Vector3 extent = Vector3::Zero();      ///< ranges along the axes (longest first)
-  Vector3 box_centre = Vector3::Zero();  ///< centre of those ranges, cloud frame
-  superquadric::SuperquadricModel shape;
-  double fit_rms = 0, fit_inliers = 0;
-  Cavity cavity;  ///< the turn in which the part holds the most
-  double handle_score = 0, scrape_score = 0, scoop_score = 0, cut_score = 0;
-  double task_score(Task t) const { return t == Task::scrape ? scrape_score : t == Task::scoop ? scoop_score : cut_score; }
-};
-
-struct ToolModel {
-  Points3 points;                 ///< the prepared cloud, cloud frame (metres)
-  Labels labels;                  ///< part of every point
-  std::vector<ToolPart> parts;
-  Eigen::MatrixXi adjacency;      ///< 1 where two parts touch
-  PrincipalAxes axes;             ///< of the whole tool
-  double voxel_size = 0, diagonal = 0;
-  std::string segmentation;       ///< which method produced the labels
-  std::vector<std::string> warnings;
-};
-
-struct ToolModelOptions {
-  superquadric::FitOptions part_fit{.model = superquadric::ModelChoice::superellipsoid, .max_explore_points = 100,
-                                    .max_final_points = 400};
-  double cavity_cell_voxels = 1.0;
-};
 
 namespace detail {
 inline double clamp01(double x) { return std::clamp(x, 0.0, 1.0); }
@@ -161,33 +125,6 @@ inline ToolModel build_tool_model(const Points3& points, Labels labels, double v
   if (parts == 1) model.warnings.push_back("the tool was not split into parts: handle and head are guessed from its thinner end");
   return model;
 }
-
-/// Where the tool is held and what does the work, for one task. Points and directions are in the
-/// cloud's frame, metres.
-struct ToolFeatures {
-  Task task = Task::scrape;
-  bool usable = false;
-  std::string reason;                   ///< why it is not usable (or empty)
-  int handle_part = -1, action_part = -1;
-  double task_score = 0;                ///< how fit the action part looks for the task (0..1)
-  Feature<Vector3> grasp_point;
-  Feature<Eigen::Isometry3d> grasp_frame;  ///< z along the handle towards the head
-  Feature<Vector3> tip, heel, action_centre;
-  Feature<Vector3> major_axis;          ///< unit, from the handle towards the head
-  Feature<Vector3> blade_point, blade_direction;  ///< cut only: the edge's middle, along it towards the tip
-  Feature<Vector3> edge_down;           ///< cut only: from the spine towards the edge
-  Feature<Vector3> face_normal;         ///< scrape: the flat face's normal
-  Feature<Vector3> scoop_up;            ///< scoop: the opening of the bowl
-  /// The task frame in the cloud frame: z is the direction to point up in the world while doing the
-  /// task (the bowl's opening, the blade's spine, the face's normal), x along the tool towards its
-  /// head, the origin at the point that does the work.
-  Feature<Eigen::Isometry3d> tool_T_task;
-};
-
-struct ToolFeatureOptions {
-  double min_task_score = 0.3;  ///< below this the tool is reported unusable for the task
-  double band_voxels = 1.0;     ///< thickness of the end bands that give tip and heel
-};
 
 namespace detail {
 /// The centroid of the points near the part's far end along `direction`, within `band` of the

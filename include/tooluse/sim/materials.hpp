@@ -9,26 +9,10 @@
 #include <functional>
 #include <numeric>
 
+#include "tooluse/sim/material_options.hpp"
 #include "tooluse/sim/world.hpp"
 
 namespace tooluse::sim {
-
-/// A success measure: its value, the threshold it is judged by, and the verdict.
-struct Metric {
-  std::string name;
-  double value = 0;
-  double threshold = 0;
-  bool success = false;
-  bool at_most = false;  ///< the value must stay at or below the threshold (else reach it)
-};
-
-struct ButterOptions {
-  Eigen::Vector3d size{0.03, 0.02, 0.01};  ///< m
-  double mass = 0.001;                     ///< kg
-  double friction = 0.2;
-  double breaking_force = 5.0;  ///< N
-  double grace_seconds = 1.0;   ///< the glue cannot break before this
-};
 
 class Butter {
  public:
@@ -63,15 +47,6 @@ class Butter {
   btRigidBody* body_ = nullptr;
   btTypedConstraint* glue_ = nullptr;
   bool armed_ = false;
-};
-
-struct GrainsOptions {
-  int count = 100;
-  double radius = 0.015;  ///< the original's 15 mm; smaller grains suit smaller containers
-  double mass = 0.001;
-  double friction = 0.4;
-  double rolling_friction = 0.0;  ///< > 0 adds three solver rows per contact; damping is cheaper
-  double angular_damping = 0.2;
 };
 
 class Grains {
@@ -123,14 +98,6 @@ class Grains {
  private:
   GrainsOptions options_;
   std::vector<btRigidBody*> bodies_;
-};
-
-struct BlockOptions {
-  int nx = 8, ny = 8, nz = 2;
-  double radius = 0.01;
-  double total_mass = 0.5;
-  double friction = 0.1;
-  double breaking_force = 2.0;  ///< N per glue joint
 };
 
 class CuttableBlock {

@@ -16,7 +16,7 @@
 #include <numbers>
 #include <optional>
 
-#include "tooluse/perception/container.hpp"
+#include "tooluse/perception/container_queries.hpp"
 #include "tooluse/skills/skill.hpp"
 
 namespace tooluse::skills {

@@ -9,7 +9,7 @@
 // across the rim, not a fixed direction of the robot's base, and a head that would meet the
 // container's wall when tilted into it (a spatula over a mug) goes in flat instead: the face
 // then lies on the rim and the material under it meets the near rim's inner side on the drag.
-#include "tooluse/perception/container.hpp"
+#include "tooluse/perception/container_queries.hpp"
 #include "tooluse/skills/skill.hpp"
 
 namespace tooluse::skills {

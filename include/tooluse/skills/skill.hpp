@@ -12,7 +12,7 @@
 #include "tooluse/control/sequence.hpp"
 #include "tooluse/core/error.hpp"
 #include "tooluse/expr.hpp"
-#include "tooluse/perception/tool.hpp"
+#include "tooluse/perception/types.hpp"
 
 namespace tooluse::skills {
 

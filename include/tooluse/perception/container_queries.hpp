@@ -1,0 +1,88 @@
+#pragma once
+// Questions asked of a perceived container: the most its depth can be, how deep its contents lie
+// in a new cloud, and the rim point nearest a point. Cheap geometry on a ContainerModel, apart
+// from the fitting that builds it (container.hpp).
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <optional>
+#include <vector>
+
+#include "tooluse/core/error.hpp"
+#include "tooluse/perception/types.hpp"
+
+namespace tooluse::perception {
+
+namespace detail {
+inline double percentile_of(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  const std::size_t k = std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5));
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
+  return v[k];
+}
+}  // namespace detail
+
+/// The most the container's depth can be: from the rim down to the lowest point of its cloud (an
+/// inner bottom lies no lower than the outside seen). The bound that matters when the bottom was
+/// hidden (`depth_is_lower_bound`).
+inline double depth_bound(const ContainerModel& container) {
+  const Vector3 up = container.rim.normal.normalized();
+  double deepest = container.depth;
+  for (Eigen::Index i = 0; i < container.points.cols(); ++i) deepest = std::max(deepest, -up.dot(container.points.col(i) - container.rim.centre));
+  return deepest;
+}
+
+/// How far below the rim the contents' surface lies, from a cloud taken with the contents in
+/// (the container's model and the cloud in one frame): the median height of the points seen
+/// through the middle of the aperture (within `inner_fraction` of the rim's smaller semi-axis),
+/// where only the contents or the bottom can be, never the wall. The bottom's depth when the
+/// container is empty; negative when the contents are heaped above the rim; nullopt when fewer
+/// than `min_points` are seen there (a mouth too narrow for the camera's angle).
+inline std::optional<double> contents_depth(const ContainerModel& container, const Points3& cloud, double inner_fraction = 0.6,
+                                            int min_points = 10) {
+  if (!cloud.allFinite()) throw Error("contents_depth: the cloud has a non-finite point");
+  if (!(inner_fraction > 0 && inner_fraction <= 1)) throw Error("contents_depth: inner_fraction must be in (0, 1]");
+  const Rim& r = container.rim;
+  const Vector3 up = r.normal.normalized();
+  const double reach = inner_fraction * std::min(r.a, r.b);
+  // a hidden bottom gives only a lower bound on the depth: contents may lie below it
+  const double deepest = container.depth_is_lower_bound ? depth_bound(container) : container.depth;
+  std::vector<double> heights;
+  for (Eigen::Index i = 0; i < cloud.cols(); ++i) {
+    const Vector3 d = cloud.col(i) - r.centre;
+    const double h = up.dot(d);
+    // above the rim only as high as a heap could stand: the arm or a tool over the opening is not contents
+    if ((d - h * up).norm() < reach && h > -(deepest + 3 * container.voxel_size) && h < r.radius()) heights.push_back(h);
+  }
+  if (static_cast<int>(heights.size()) < min_points) return std::nullopt;
+  return -detail::percentile_of(std::move(heights), 0.5);
+}
+
+/// The rim point nearest `query` (measured in the rim's plane; any point works, inside or out).
+inline Vector3 edge_point(const ContainerModel& container, const Vector3& query) {
+  if (!query.allFinite()) throw Error("edge_point query must be finite");
+  const Rim& r = container.rim;
+  const Vector3 d = query - r.centre;
+  const Vector3 in_plane = d - d.dot(r.normal) * r.normal;
+  if (in_plane.norm() < 1e-9) return r.at(0.0);
+  const Vector3 q = r.centre + in_plane;
+  constexpr int kSamples = 720;
+  double best_t = 0, best = 1e300;
+  for (int k = 0; k < kSamples; ++k) {
+    const double t = 2 * std::numbers::pi * k / kSamples;
+    const double dist = (r.at(t) - q).squaredNorm();
+    if (dist < best) {
+      best = dist;
+      best_t = t;
+    }
+  }
+  double lo = best_t - 2 * std::numbers::pi / kSamples, hi = best_t + 2 * std::numbers::pi / kSamples;
+  for (int it = 0; it < 40; ++it) {  // golden section on the bracketing interval
+    const double m1 = hi - 0.618033988749895 * (hi - lo), m2 = lo + 0.618033988749895 * (hi - lo);
+    if ((r.at(m1) - q).squaredNorm() < (r.at(m2) - q).squaredNorm()) hi = m2;
+    else lo = m1;
+  }
+  return r.at(0.5 * (lo + hi));
+}
+
+}  // namespace tooluse::perception
