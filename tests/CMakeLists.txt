@@ -18,7 +18,13 @@ function(tooluse_add_test)
   add_executable(${ARG_NAME} ${ARG_SOURCES})
   target_link_libraries(${ARG_NAME} PRIVATE ${ARG_LINK} Catch2::Catch2WithMain tooluse_build_flags)
   target_include_directories(${ARG_NAME} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  catch_discover_tests(${ARG_NAME} TEST_PREFIX "${ARG_NAME}:" PROPERTIES TIMEOUT 900)
+  # Cases tagged [heavy] take minutes under the sanitizers (the thin-blade fit: 7 s in Release,
+  # 694 s under ASan + UBSan) and run in the Release stage only.
+  if(TOOLUSE_SANITIZE)
+    catch_discover_tests(${ARG_NAME} TEST_SPEC "~[heavy]" TEST_PREFIX "${ARG_NAME}:" PROPERTIES TIMEOUT 900)
+  else()
+    catch_discover_tests(${ARG_NAME} TEST_PREFIX "${ARG_NAME}:" PROPERTIES TIMEOUT 900)
+  endif()
 endfunction()
 
 tooluse_add_test(NAME test_core SOURCES core/math.test.cpp core/random.test.cpp geometry/pca.test.cpp

@@ -77,7 +77,7 @@ TEST_CASE("fit is unit-free: a cloud in millimetres gives the same shape in mill
   CHECK(mm.model.e2 == Approx(m.model.e2).epsilon(1e-3));
 }
 
-TEST_CASE("thin parts (a knife blade) are recovered", "[superquadric][fit]") {
+TEST_CASE("thin parts (a knife blade) are recovered", "[superquadric][fit][heavy]") {
   sq::SuperquadricModel blade;
   blade.scale = Vector3d(0.1, 0.015, 0.0015);
   blade.e1 = 0.1;
