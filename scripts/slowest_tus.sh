@@ -12,7 +12,8 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 dir="${1:-$root/build-trace}"; shift || true
 [ "${1:-}" = "--" ] && shift
 cmake -S "$root" -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang \
-  -DCMAKE_CXX_FLAGS="-ftime-trace -ftime-trace-granularity=1000" -DTOOLUSE_BUILD_TESTS=ON -DTOOLUSE_BUILD_BENCHMARKS=OFF "$@" >/dev/null
+  -DCMAKE_CXX_FLAGS="-ftime-trace -ftime-trace-granularity=1000" -DTOOLUSE_BUILD_TESTS=ON -DTOOLUSE_BUILD_BENCHMARKS=OFF "$@" \
+  >"$dir.configure.log" 2>&1 || { cat "$dir.configure.log"; exit 1; }
 # shellcheck disable=SC2086  # a list of targets
 cmake --build "$dir" -j"${TOOLUSE_JOBS:-2}" ${TOOLUSE_TRACE_TARGETS:+--target $TOOLUSE_TRACE_TARGETS} >/dev/null
 python3 - "$dir" <<'PY'
