@@ -90,8 +90,8 @@ int main(int argc, char** argv) {
                            {"error", error},
                            {"success", error < 0.05},
                            {"time_ms", fit.time_ms},
-                           {"truth", sq::to_json(c.truth)},
-                           {"fit", sq::to_json(fit.model)}});
+                           {"truth", c.truth},
+                           {"fit", fit.model}});
         if (k == 0) {  // one picture per condition: the cloud and the fitted surface
           const Eigen::Vector3d low = c.truth.world_T_shape.translation() - Eigen::Vector3d::Constant(3.0);
           const Eigen::Vector3d high = c.truth.world_T_shape.translation() + Eigen::Vector3d::Constant(3.0);

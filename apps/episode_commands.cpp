@@ -149,7 +149,7 @@ int run_episode_command(const RunArguments& a) {
   if (task != tooluse::Task::cut) c = episode_object(container, false, a.container_cloud);
   const ep::EpisodeObject t = episode_object(tool, true, a.tool_cloud);
   const ep::EpisodeResult r = ep::run_episode(task, t, c, options);
-  nlohmann::json j = tooluse::episode::to_json(r);
+  nlohmann::json j = r;
   if (!settings.empty()) j["settings"] = settings;
   std::vector<std::string> pictures;
   if (!a.out_dir.empty()) {
@@ -218,7 +218,7 @@ int run_trials_command(const TrialsArguments& a) {
       if (task != tooluse::Task::cut) c = episode_object(trial.container, false, "");
       ep::EpisodeOptions options = base_options;
       options.seed = static_cast<std::uint64_t>(trial.seed);
-      line = tooluse::episode::to_json(ep::run_episode(task, episode_object(trial.tool, true, ""), c, options));
+      line = ep::run_episode(task, episode_object(trial.tool, true, ""), c, options);
     } catch (const std::exception& e) {  // a file that does not load is a failed trial, not a failed sweep
       line = {{"task", a.task}, {"tool", object_name(trial.tool)}, {"container", trial.container.empty() ? "block" : object_name(trial.container)},
               {"success", false}, {"reason", e.what()}};
@@ -253,20 +253,24 @@ int run_report_command(const ReportArguments& a) {
       } catch (const std::exception& e) {
         throw tooluse::Error("'" + path + "' line " + std::to_string(number) + " is not JSON: " + e.what());
       }
-      for (const char* key : {"task", "tool", "container", "success"})
-        if (!j.contains(key)) throw tooluse::Error("'" + path + "' line " + std::to_string(number) + " has no '" + key + "'");
-      const std::string task = j["task"], tool = j["tool"], container = j["container"];
+      ep::EpisodeResult r;
+      try {
+        r = j.get<ep::EpisodeResult>();
+      } catch (const std::exception& e) {
+        throw tooluse::Error("'" + path + "' line " + std::to_string(number) + ": " + e.what());
+      }
+      const std::string &task = r.task, &tool = r.tool, &container = r.container;
       auto remember = [](std::vector<std::string>& v, const std::string& s) {
         if (std::find(v.begin(), v.end(), s) == v.end()) v.push_back(s);
       };
       remember(tool_order[task], tool);
       remember(container_order[task], container);
       auto& cell = table[task][tool][container];
-      cell.first += j["success"].get<bool>();
+      cell.first += r.success;
       cell.second += 1;
-      if (!j["success"].get<bool>()) {
+      if (!r.success) {
         const std::string seed = j.contains("seed") ? " (seed " + std::to_string(j["seed"].get<int>()) + ")" : "";
-        failures[task].push_back(tool + " / " + container + seed + ": " + j.value("reason", std::string("no reason given")));
+        failures[task].push_back(tool + " / " + container + seed + ": " + (r.reason.empty() ? std::string("no reason given") : r.reason));
       }
     }
   }

@@ -57,13 +57,8 @@ int run_fit(const std::string& cloud_path, const std::string& model, bool json, 
     sq::visit(result.model, [&](const auto& posed) { tooluse::write_ply(surface, sq::triangle_mesh(posed, 48, 96)); });
   }
   if (json) {
-    nlohmann::json out = sq::to_json(result.model);
-    out["rms_radial"] = result.residuals.rms_radial;
-    out["inlier_ratio"] = result.residuals.inlier_ratio;
-    out["iterations"] = result.iterations;
-    out["time_ms"] = result.time_ms;
+    nlohmann::json out = result;
     out["points"] = cloud.cols();
-    out["status"] = result.status == sq::FitStatus::converged ? "converged" : "iteration_limit";
     std::cout << out.dump(2) << '\n';
   } else {
     const auto& m = result.model;

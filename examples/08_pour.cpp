@@ -100,7 +100,7 @@ struct Pour {
   auto skill(const ep::Stage& stage, const Material&, const Parameters& p) const {
     const auto rim = stage.rim_in_root();
     const Vector3d over = rim.centre + p.above_height * Vector3d::UnitZ();
-    const Eigen::Matrix3d upright = sk::rotation_from_x_z(Vector3d::UnitX(), Vector3d::UnitZ());
+    const Eigen::Matrix3d upright = tooluse::rotation_from_axes(0, Vector3d::UnitX(), 2, Vector3d::UnitZ());
     const Eigen::Matrix3d turned = Eigen::AngleAxisd(p.tilt, Vector3d::UnitX()).toRotationMatrix() * upright;
     std::vector<sk::Goal> goals{{"over", over, upright}, {"pour", over, turned}};
     return sk::goal_skill<N>(stage.robot.chain, stage.held, stage.held.link_p(stage.tool.features.tip.value), std::move(goals), p.tolerances,

@@ -27,7 +27,8 @@ function(tooluse_add_test)
   endif()
 endfunction()
 
-tooluse_add_test(NAME test_core SOURCES core/math.test.cpp core/random.test.cpp geometry/pca.test.cpp
+tooluse_add_test(NAME test_core SOURCES core/math.test.cpp core/random.test.cpp core/statistics.test.cpp geometry/pca.test.cpp
+                 geometry/frames.test.cpp
                  geometry/mesh.test.cpp geometry/pool.test.cpp LINK tooluse::core Ceres::ceres)
 tooluse_add_test(NAME test_superquadric_shapes SOURCES superquadric/shapes.test.cpp superquadric/sampling.test.cpp
                  superquadric/residuals.test.cpp LINK tooluse::fit)

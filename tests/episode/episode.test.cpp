@@ -162,9 +162,16 @@ TEST_CASE("the same seed gives the same episode and the same JSON", "[skills][si
   REQUIRE(a.trajectory.size() == b.trajectory.size());
   for (std::size_t i = 0; i < a.trajectory.size(); ++i) REQUIRE(a.trajectory[i] == b.trajectory[i]);
   CHECK(a.goal_distances == b.goal_distances);
-  auto ja = episode::to_json(a), jb = episode::to_json(b);
+  nlohmann::json ja = a, jb = b;
   for (auto* j : {&ja, &jb}) j->erase("wall_time_s"), j->erase("perception_ms");  // the only wall-clock fields
   CHECK(ja.dump() == jb.dump());
+  // the record reads back into the fields it holds, and writes again to the same text
+  const auto back = nlohmann::json::parse(nlohmann::json(a).dump()).get<episode::EpisodeResult>();
+  CHECK(back.success == a.success);
+  CHECK(back.metric.value == a.metric.value);
+  REQUIRE(back.phases.size() == a.phases.size());
+  CHECK(back.phases.back().final_distance == a.phases.back().final_distance);
+  CHECK(nlohmann::json(back).dump() == nlohmann::json(a).dump());
 }
 
 TEST_CASE("a tool with no part for the task, or a container too shallow, is refused with the reason", "[skills][sim]") {

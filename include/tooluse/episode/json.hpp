@@ -1,6 +1,7 @@
 #pragma once
 // An episode's result as JSON, and its joint trajectory as CSV (a header of joint names, a time
 // column, one row per recorded frame: enough to replay it on a robot).
+#include <array>
 #include <charconv>
 #include <fstream>
 #include <iomanip>
@@ -10,21 +11,48 @@
 #include "tooluse/core/error.hpp"
 #include "tooluse/episode/scene.hpp"
 
+namespace tooluse::sim {
+inline void to_json(nlohmann::json& j, const Metric& m) {
+  j = {{"name", m.name}, {"value", m.value}, {"threshold", m.threshold}, {"success", m.success}, {"at_most", m.at_most}};
+}
+inline void from_json(const nlohmann::json& j, Metric& m) {
+  j.at("name").get_to(m.name);
+  j.at("value").get_to(m.value);
+  j.at("threshold").get_to(m.threshold);
+  j.at("success").get_to(m.success);
+  m.at_most = j.value("at_most", false);
+}
+}  // namespace tooluse::sim
+
 namespace tooluse::episode {
 
-inline nlohmann::json to_json(const EpisodeResult& r) {
-  nlohmann::json j;
+inline void to_json(nlohmann::json& j, const PhaseReport& p) {
+  j = {{"name", p.name},       {"start", p.start_time},           {"end", p.end_time}, {"reason", p.reason},
+       {"reached", p.reached}, {"final_distance", p.final_distance}, {"ticks", p.ticks}, {"arm_contact_s", p.arm_contact_seconds}};
+}
+inline void from_json(const nlohmann::json& j, PhaseReport& p) {
+  j.at("name").get_to(p.name);
+  j.at("start").get_to(p.start_time);
+  j.at("end").get_to(p.end_time);
+  j.at("reason").get_to(p.reason);
+  j.at("reached").get_to(p.reached);
+  j.at("final_distance").get_to(p.final_distance);
+  j.at("ticks").get_to(p.ticks);
+  j.at("arm_contact_s").get_to(p.arm_contact_seconds);
+}
+
+/// The episode's record, one JSON object (a line of `tooluse trials`, `result.json` of `tooluse
+/// run`): the verdict, the metric, the phases, the goals' targets, the times and counts. The
+/// trajectory goes to CSV (write_trajectory_csv); snapshots and perceived models stay in memory.
+inline void to_json(nlohmann::json& j, const EpisodeResult& r) {
+  j = nlohmann::json::object();
   j["task"] = r.task;
   j["tool"] = r.tool;
   j["container"] = r.container;
   j["success"] = r.success;
   j["reason"] = r.reason;
-  j["metric"] = {{"name", r.metric.name}, {"value", r.metric.value}, {"threshold", r.metric.threshold}, {"success", r.metric.success}};
-  j["phases"] = nlohmann::json::array();
-  for (const auto& p : r.phases)
-    j["phases"].push_back({{"name", p.name}, {"start", p.start_time}, {"end", p.end_time}, {"reason", p.reason},
-                           {"reached", p.reached}, {"final_distance", p.final_distance}, {"ticks", p.ticks},
-                           {"arm_contact_s", p.arm_contact_seconds}});
+  j["metric"] = r.metric;
+  j["phases"] = r.phases;
   j["goals"] = nlohmann::json::array();
   for (const auto& g : r.goals) j["goals"].push_back({{"phase", g.phase}, {"target", {g.target.x(), g.target.y(), g.target.z()}}});
   j["sim_time_s"] = r.sim_time_s;
@@ -38,7 +66,35 @@ inline nlohmann::json to_json(const EpisodeResult& r) {
   j["replayed"] = r.replayed;
   if (r.base_advance > 0) j["base_advance_m"] = r.base_advance;
   if (r.out_of_reach) j["out_of_reach"] = true;
-  return j;
+}
+
+/// Reads a record back: "task", "tool", "container" and "success" are required (a trial that
+/// failed before its episode ran has only those and a reason); what else is there is read. The
+/// goals come back with their targets only.
+inline void from_json(const nlohmann::json& j, EpisodeResult& r) {
+  for (const char* key : {"task", "tool", "container", "success"})
+    if (!j.contains(key)) throw Error(std::string("episode record has no '") + key + "'");
+  j.at("task").get_to(r.task);
+  j.at("tool").get_to(r.tool);
+  j.at("container").get_to(r.container);
+  j.at("success").get_to(r.success);
+  r.reason = j.value("reason", std::string());
+  if (j.contains("metric")) j.at("metric").get_to(r.metric);
+  if (j.contains("phases")) j.at("phases").get_to(r.phases);
+  r.goals.clear();
+  for (const auto& g : j.value("goals", nlohmann::json::array())) {
+    const auto target = g.at("target").get<std::array<double, 3>>();
+    r.goals.push_back({g.at("phase").get<std::string>(), Vector3d(target[0], target[1], target[2])});
+  }
+  r.sim_time_s = j.value("sim_time_s", 0.0);
+  r.grains_poured = j.value("grains_poured", 0);
+  r.grains_settled_in = j.value("grains_settled_in", 0);
+  r.wall_time_s = j.value("wall_time_s", 0.0);
+  r.perception_ms = j.value("perception_ms", 0.0);
+  r.warnings = j.value("warnings", std::vector<std::string>());
+  r.replayed = j.value("replayed", false);
+  r.base_advance = j.value("base_advance_m", 0.0);
+  r.out_of_reach = j.value("out_of_reach", false);
 }
 
 /// time, then one column per joint (radians or metres), named in the header.

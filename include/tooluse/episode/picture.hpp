@@ -5,10 +5,10 @@
 #include <string>
 #include <vector>
 
+#include "tooluse/episode/scene.hpp"
 #include "tooluse/geometry/primitives.hpp"
 #include "tooluse/io/picture.hpp"
 #include "tooluse/io/plot.hpp"
-#include "tooluse/episode/scene.hpp"
 
 namespace tooluse::episode {
 

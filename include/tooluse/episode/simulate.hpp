@@ -81,7 +81,7 @@ Eigen::Matrix<double, N, 1> ready_pose(const Stage& stage) {
   const Vector3d table_top = stage.world.options().table_top_centre;
   const Vector3d& hand = robot.config.ready_hand;
   const Vector3d ready_p = stage.root_T_world * Vector3d(hand.x(), hand.y(), table_top.z() + hand.z());
-  const Matrix3d ready_R = skills::rotation_from_x_z(Vector3d::UnitX(), Vector3d::UnitZ());
+  const Matrix3d ready_R = rotation_from_axes(0, Vector3d::UnitX(), 2, Vector3d::UnitZ());
   skills::PhaseGoals g{ready.vector("target", ready_p), ready.rotation("rotation", ready_R)};
   auto phase = skills::goal_phase<N>(robot.chain, ready, "ready", robot.hand(), Vector3d::Zero(), Matrix3d::Identity(), g, {.position = 0.005},
                                      {.twist_threshold = 0.002});

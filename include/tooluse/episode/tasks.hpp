@@ -4,10 +4,10 @@
 #include <limits>
 #include <numbers>
 
-#include "tooluse/geometry/collision_shapes.hpp"
-#include "tooluse/geometry/pool.hpp"
 #include "tooluse/episode/rehearsal.hpp"
 #include "tooluse/episode/task.hpp"
+#include "tooluse/geometry/collision_shapes.hpp"
+#include "tooluse/geometry/pool.hpp"
 #include "tooluse/perception/block.hpp"
 
 namespace tooluse::episode {

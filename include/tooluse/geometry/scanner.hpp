@@ -10,6 +10,7 @@
 
 #include "tooluse/core/error.hpp"
 #include "tooluse/core/random.hpp"
+#include "tooluse/geometry/frames.hpp"
 #include "tooluse/geometry/mesh.hpp"
 
 namespace tooluse {
@@ -41,14 +42,8 @@ struct Scan {
 
 /// The camera pose at `eye` looking at `target`, with image "up" as close to `up` as possible.
 inline Eigen::Isometry3d look_at(const Vector3& eye, const Vector3& target, const Vector3& up = Vector3::UnitZ()) {
-  const Vector3 forward = (target - eye).normalized();
-  Vector3 right = forward.cross(up);
-  if (right.norm() < 1e-9) right = forward.unitOrthogonal();
-  right.normalize();
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear().col(0) = right;
-  T.linear().col(1) = forward.cross(right);  // image y points down
-  T.linear().col(2) = forward;
+  T.linear() = rotation_from_axes(2, target - eye, 1, -up);  // image y points down
   T.translation() = eye;
   return T;
 }

@@ -31,7 +31,7 @@ inline nlohmann::json to_json(const ToolModel& model, const ToolFeatures& f) {
     const ToolPart& p = model.parts[k];
     parts.push_back({{"points", p.points.size()},
                      {"extent", to_json(p.extent)},
-                     {"shape", superquadric::to_json(p.shape)},
+                     {"shape", p.shape},
                      {"scores", {{"handle", p.handle_score}, {"scrape", p.scrape_score}, {"scoop", p.scoop_score}, {"cut", p.cut_score}}}});
   }
   nlohmann::json out = {{"task", std::string(to_string(f.task))},
@@ -70,7 +70,7 @@ inline nlohmann::json to_json(const ContainerModel& m, const std::optional<Vecto
                         {"depth_confidence", m.depth_confidence},
                         {"bottom", to_json(m.bottom)},
                         {"volume", m.cavity.volume}};
-  if (m.shape) out["shape"] = superquadric::to_json(m.shape->model);
+  if (m.shape) out["shape"] = m.shape->model;
   if (query) {
     out["query"] = to_json(*query);
     out["edge_point"] = to_json(edge_point(m, *query));

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "tooluse/core/error.hpp"
+#include "tooluse/core/statistics.hpp"
 #include "tooluse/geometry/points.hpp"
 
 namespace tooluse::perception {
@@ -19,15 +20,6 @@ struct BlockModel {
   double length = 0, width = 0, height = 0;  ///< along the long axis, across it, above the table
   int points = 0;                         ///< of the cloud above the table
 };
-
-namespace detail {
-/// The value below which a fraction `q` of `v` lies (v is reordered).
-inline double quantile(std::vector<double>& v, double q) {
-  const auto k = static_cast<std::ptrdiff_t>(std::lround(q * static_cast<double>(v.size() - 1)));
-  std::nth_element(v.begin(), v.begin() + k, v.end());
-  return v[static_cast<std::size_t>(k)];
-}
-}  // namespace detail
 
 /// The block seen in `cloud` (any frame with z up): the points higher than `table_z + min_height`
 /// and the smallest rectangle that holds their footprint (searched over headings in 0.5° steps;
@@ -48,7 +40,7 @@ inline BlockModel perceive_block(const Eigen::Ref<const Points3>& cloud, double 
   auto sides = [&](const Eigen::Vector2d& u, Eigen::Vector4d& out) {  // lo_u, hi_u, lo_v, hi_v
     const Eigen::Vector2d v(-u.y(), u.x());
     for (std::size_t k = 0; k < footprint.size(); ++k) along[k] = footprint[k].dot(u), across[k] = footprint[k].dot(v);
-    out << detail::quantile(along, trim), detail::quantile(along, 1 - trim), detail::quantile(across, trim), detail::quantile(across, 1 - trim);
+    out << percentile(along, trim), percentile(along, 1 - trim), percentile(across, trim), percentile(across, 1 - trim);
   };
   Eigen::Vector2d best_u = Eigen::Vector2d::UnitX();
   Eigen::Vector4d best;
@@ -73,7 +65,7 @@ inline BlockModel perceive_block(const Eigen::Ref<const Points3>& cloud, double 
   b.long_axis = Vector3(u.x(), u.y(), 0);
   b.length = best[1] - best[0];
   b.width = best[3] - best[2];
-  b.height = detail::quantile(heights, 1 - trim);
+  b.height = percentile(heights, 1 - trim);
   b.points = static_cast<int>(footprint.size());
   return b;
 }

@@ -9,18 +9,10 @@
 #include <vector>
 
 #include "tooluse/core/error.hpp"
+#include "tooluse/core/statistics.hpp"
 #include "tooluse/perception/types.hpp"
 
 namespace tooluse::perception {
-
-namespace detail {
-inline double percentile_of(std::vector<double> v, double q) {
-  if (v.empty()) return 0;
-  const std::size_t k = std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5));
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
-  return v[k];
-}
-}  // namespace detail
 
 /// The most the container's depth can be: from the rim down to the lowest point of its cloud (an
 /// inner bottom lies no lower than the outside seen). The bound that matters when the bottom was
@@ -55,7 +47,7 @@ inline std::optional<double> contents_depth(const ContainerModel& container, con
     if ((d - h * up).norm() < reach && h > -(deepest + 3 * container.voxel_size) && h < r.radius()) heights.push_back(h);
   }
   if (static_cast<int>(heights.size()) < min_points) return std::nullopt;
-  return -detail::percentile_of(std::move(heights), 0.5);
+  return -percentile(std::move(heights), 0.5);
 }
 
 /// The rim point nearest `query` (measured in the rim's plane; any point works, inside or out).

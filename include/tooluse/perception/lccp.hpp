@@ -2,7 +2,6 @@
 // Part segmentation by local convexity (PCL's supervoxels + LCCP): parts meet at concave seams.
 // Our own oriented normals are handed to the supervoxels, so complete clouds without a single
 // viewpoint get consistent convexity too.
-#include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/segmentation/lccp_segmentation.h>
 #include <pcl/segmentation/supervoxel_clustering.h>
 
@@ -68,25 +67,20 @@ inline Labels lccp_segment(const PreparedCloud& cloud, const LccpParameters& par
   for (const auto& [minus, id] : order)
     if (static_cast<int>(keep.size()) < max_parts && (-minus >= min_points || keep.empty())) keep[id] = static_cast<int>(keep.size());
   Labels labels(static_cast<std::size_t>(n), -1);
-  auto kept = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
-  std::vector<int> kept_label;
+  std::vector<Eigen::Index> kept;
   for (Eigen::Index i = 0; i < n; ++i) {
     const auto it = keep.find((*labelled)[static_cast<std::size_t>(i)].label);
     if (it == keep.end()) continue;
     labels[static_cast<std::size_t>(i)] = it->second;
-    kept->push_back((*points)[static_cast<std::size_t>(i)]);
-    kept_label.push_back(it->second);
+    kept.push_back(i);
   }
-  if (kept->empty()) return Labels(static_cast<std::size_t>(n), 0);
-  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
-  tree.setInputCloud(kept);
-  std::vector<int> nearest(1);
-  std::vector<float> distance(1);
-  for (Eigen::Index i = 0; i < n; ++i) {
-    if (labels[static_cast<std::size_t>(i)] >= 0) continue;
-    tree.nearestKSearch((*points)[static_cast<std::size_t>(i)], 1, nearest, distance);
-    labels[static_cast<std::size_t>(i)] = kept_label[static_cast<std::size_t>(nearest[0])];
-  }
+  if (kept.empty()) return Labels(static_cast<std::size_t>(n), 0);
+  // the rest join the part of the nearest kept point
+  const Points3 kept_points = cloud.points(Eigen::all, kept);
+  const PointIndex tree(kept_points);
+  for (Eigen::Index i = 0; i < n; ++i)
+    if (labels[static_cast<std::size_t>(i)] < 0)
+      labels[static_cast<std::size_t>(i)] = labels[static_cast<std::size_t>(kept[static_cast<std::size_t>(tree.nearest(cloud.points.col(i)))])];
   return labels;
 }
 

@@ -33,18 +33,37 @@ inline std::optional<std::string> scale_warning(double diagonal) {
   return std::nullopt;
 }
 
-/// The k nearest neighbours of every point of a cloud (itself first), by nanoflann.
+/// A kd-tree (nanoflann) over the columns of a point set; the set must outlive it.
+class PointIndex {
+ public:
+  explicit PointIndex(const Points3& points) : tree_(3, std::cref(points), 10) {}
+  PointIndex(const PointIndex&) = delete;
+  PointIndex& operator=(const PointIndex&) = delete;
+  /// The `count` columns nearest to q, nearest first, with their squared distances.
+  void nearest(const Vector3& q, int count, Eigen::Index* index, double* squared_distance) const {
+    nanoflann::KNNResultSet<double, Eigen::Index> result(static_cast<std::size_t>(count));
+    result.init(index, squared_distance);
+    tree_.index->findNeighbors(result, q.data(), nanoflann::SearchParams());
+  }
+  /// The column nearest to q.
+  Eigen::Index nearest(const Vector3& q) const {
+    Eigen::Index index = 0;
+    double squared_distance = 0;
+    nearest(q, 1, &index, &squared_distance);
+    return index;
+  }
+
+ private:
+  nanoflann::KDTreeEigenMatrixAdaptor<Points3, 3, nanoflann::metric_L2_Simple, false> tree_;
+};
+
+/// The k nearest neighbours of every point of a cloud (itself first).
 class Neighbours {
  public:
   Neighbours(const Points3& points, int k) : k_(k), index_(static_cast<std::size_t>(points.cols() * k)), distance_(index_.size()) {
-    using Tree = nanoflann::KDTreeEigenMatrixAdaptor<Points3, 3, nanoflann::metric_L2_Simple, false>;
-    const Tree tree(3, std::cref(points), 10);
-    for (Eigen::Index i = 0; i < points.cols(); ++i) {
-      const Vector3 q = points.col(i);
-      nanoflann::KNNResultSet<double, Eigen::Index> result(static_cast<std::size_t>(k));
-      result.init(&index_[static_cast<std::size_t>(i * k)], &distance_[static_cast<std::size_t>(i * k)]);
-      tree.index->findNeighbors(result, q.data(), nanoflann::SearchParams());
-    }
+    const PointIndex tree(points);
+    for (Eigen::Index i = 0; i < points.cols(); ++i)
+      tree.nearest(points.col(i), k, &index_[static_cast<std::size_t>(i * k)], &distance_[static_cast<std::size_t>(i * k)]);
   }
   int count() const { return k_; }
   Eigen::Index index(Eigen::Index point, int j) const { return index_[static_cast<std::size_t>(point * k_ + j)]; }

@@ -15,12 +15,13 @@
 #include <vector>
 
 #include "tooluse/core/task.hpp"
+#include "tooluse/geometry/frames.hpp"
 #include "tooluse/geometry/pca.hpp"
 #include "tooluse/geometry/points.hpp"
 #include "tooluse/perception/cavity.hpp"
 #include "tooluse/perception/slicing.hpp"
-#include "tooluse/superquadric/fit.hpp"
 #include "tooluse/perception/types.hpp"
+#include "tooluse/superquadric/fit.hpp"
 
 namespace tooluse::perception {
 
@@ -152,21 +153,23 @@ inline Vector3 band_centroid(const ToolModel& model, const ToolPart& part, const
   return sum / std::max(n, 1);
 }
 inline Eigen::Isometry3d frame_from(const Vector3& origin, const Vector3& z_axis, const Vector3& x_hint) {
-  const Vector3 z = z_axis.normalized();
-  Vector3 x = x_hint - x_hint.dot(z) * z;
-  if (x.norm() < 1e-9) x = z.unitOrthogonal();
-  x.normalize();
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() << x, z.cross(x), z;
+  T.linear() = rotation_from_axes(2, z_axis, 0, x_hint);
   T.translation() = origin;
   return T;
 }
 }  // namespace detail
 
-inline ToolFeatures tool_features(const ToolModel& model, Task task, const ToolFeatureOptions& options = {}) {
-  if (model.parts.empty()) throw Error("tool model has no parts");
-  ToolFeatures f;
-  f.task = task;
+namespace detail {
+
+struct PartChoice {
+  int handle = 0, action = 0;
+  double task_score = 0;
+};
+
+/// The handle and the acting part: the pair that makes the best handle and the best tool for the
+/// task; a handle is held at the far end from the head (of a handle and its neck, the handle).
+inline PartChoice choose_parts(const ToolModel& model, Task task) {
   const int parts = static_cast<int>(model.parts.size());
   // A blade or a scraping face is about as wide as its handle or wider (a spoon's or a ladle's
   // flat handle is neither for its bowl).
@@ -174,97 +177,82 @@ inline ToolFeatures tool_features(const ToolModel& model, Task task, const ToolF
     const ToolPart& head = model.parts[static_cast<std::size_t>(a)];
     double s = head.task_score(task);
     if (task != Task::scoop && h != a)
-      s *= detail::clamp01((head.extent(1) / std::max(model.parts[static_cast<std::size_t>(h)].extent(1), 1e-9) - 0.5) / 0.3);
+      s *= clamp01((head.extent(1) / std::max(model.parts[static_cast<std::size_t>(h)].extent(1), 1e-9) - 0.5) / 0.3);
     return s;
   };
-  // Handle and acting part: the pair that makes the best handle and the best tool for the task.
+  PartChoice choice;
   double best = -1e300;
   for (int h = 0; h < parts; ++h)
     for (int a = 0; a < parts; ++a) {
       if (a == h && parts > 1) continue;
-      // A handle is held at the far end from the head: of a handle and its neck, the handle.
       const double apart = parts > 1 ? (model.parts[static_cast<std::size_t>(h)].box_centre - model.parts[static_cast<std::size_t>(a)].box_centre).norm() /
                                            model.diagonal
                                      : 0.0;
       const double score = model.parts[static_cast<std::size_t>(h)].handle_score + 2.0 * pair_task_score(h, a) + 0.5 * apart;
       if (score > best) {
         best = score;
-        f.handle_part = h;
-        f.action_part = a;
+        choice.handle = h;
+        choice.action = a;
       }
     }
-  const ToolPart& handle = model.parts[static_cast<std::size_t>(f.handle_part)];
-  const ToolPart& head = model.parts[static_cast<std::size_t>(f.action_part)];
-  f.task_score = pair_task_score(f.handle_part, f.action_part);
-  f.usable = f.task_score >= options.min_task_score;
-  if (!f.usable)
-    f.reason = "no part looks fit to " + std::string(to_string(task)) + " (best score " + std::to_string(f.task_score) + ", needs " +
-               std::to_string(options.min_task_score) + ")";
-  const double band = options.band_voxels * model.voxel_size;
+  choice.task_score = pair_task_score(choice.handle, choice.action);
+  return choice;
+}
 
-  // Major axis from the handle towards the head; for a single part, from its thinner end.
-  Vector3 axis = model.axes.axes.col(0);
-  Vector3 grasp;
-  double grasp_confidence = detail::clamp01(handle.handle_score / 1.5);
-  if (parts > 1) {
-    if (axis.dot(head.box_centre - handle.box_centre) < 0) axis = -axis;
-    // Along the handle the middle of its extent; across it the fitted shape's centre, which a
-    // one-sided scan does not pull towards the camera the way the points' box does.
+struct Grasp {
+  Vector3 axis;   ///< the tool's major axis, from the handle towards the head
+  Vector3 point;
+  double confidence = 0;
+};
+
+/// Where the hand holds and which way the tool points. With a handle part: along it the middle
+/// of its extent; across it the fitted shape's centre, which a one-sided scan does not pull
+/// towards the camera the way the points' box does. A single part is held at the end whose outer
+/// third is narrower.
+inline Grasp grasp_of(const ToolModel& model, const ToolPart& handle, const ToolPart& head) {
+  Grasp g{model.axes.axes.col(0), handle.box_centre, clamp01(handle.handle_score / 1.5)};
+  if (model.parts.size() > 1) {
+    if (g.axis.dot(head.box_centre - handle.box_centre) < 0) g.axis = -g.axis;
     const Vector3 local = handle.axes.axes.transpose() * (handle.shape.world_T_shape.translation() - handle.box_centre);
     const bool fit_ok = handle.fit_inliers > 0.5 && (local.array().abs() <= 0.6 * handle.extent.array() + model.voxel_size).all();
-    grasp = handle.box_centre;
     if (fit_ok)
-      for (int k = 1; k < 3; ++k) grasp += handle.axes.axes.col(k) * std::clamp(local(k), -0.5 * handle.extent(k), 0.5 * handle.extent(k));
-  } else {
-    // The end whose outer third is narrower holds.
-    const Eigen::RowVectorXd t = axis.transpose() * model.points;
-    const double lo = t.minCoeff(), hi = t.maxCoeff();
-    auto spread = [&](bool low_end) {
-      std::vector<int> idx;
-      for (Eigen::Index i = 0; i < t.size(); ++i)
-        if (low_end ? t(i) < lo + (hi - lo) / 3 : t(i) > hi - (hi - lo) / 3) idx.push_back(static_cast<int>(i));
-      Points3 p(3, static_cast<Eigen::Index>(idx.size()));
-      for (std::size_t k = 0; k < idx.size(); ++k) p.col(static_cast<Eigen::Index>(k)) = model.points.col(idx[k]);
-      return std::pair{p.rowwise().mean().eval(), p.cols() > 2 ? principal_axes(p).variances(1) : 0.0};
-    };
-    const auto [low_centre, low_spread] = spread(true);
-    const auto [high_centre, high_spread] = spread(false);
-    if (low_spread > high_spread) axis = -axis;
-    grasp = low_spread > high_spread ? high_centre : low_centre;
-    grasp_confidence *= 0.5;
+      for (int k = 1; k < 3; ++k) g.point += handle.axes.axes.col(k) * std::clamp(local(k), -0.5 * handle.extent(k), 0.5 * handle.extent(k));
+    return g;
   }
-  f.major_axis = {axis, grasp_confidence, -1};
-  f.grasp_point = {grasp, grasp_confidence, f.handle_part};
-  Vector3 handle_axis = handle.axes.axes.col(0);
-  if (handle_axis.dot(axis) < 0) handle_axis = -handle_axis;
-  f.grasp_frame = {detail::frame_from(grasp, handle_axis, handle.axes.axes.col(1)), grasp_confidence, f.handle_part};
+  const Eigen::RowVectorXd t = g.axis.transpose() * model.points;
+  const double lo = t.minCoeff(), hi = t.maxCoeff();
+  auto spread = [&](bool low_end) {
+    std::vector<int> idx;
+    for (Eigen::Index i = 0; i < t.size(); ++i)
+      if (low_end ? t(i) < lo + (hi - lo) / 3 : t(i) > hi - (hi - lo) / 3) idx.push_back(static_cast<int>(i));
+    Points3 p(3, static_cast<Eigen::Index>(idx.size()));
+    for (std::size_t k = 0; k < idx.size(); ++k) p.col(static_cast<Eigen::Index>(k)) = model.points.col(idx[k]);
+    return std::pair{p.rowwise().mean().eval(), p.cols() > 2 ? principal_axes(p).variances(1) : 0.0};
+  };
+  const auto [low_centre, low_spread] = spread(true);
+  const auto [high_centre, high_spread] = spread(false);
+  if (low_spread > high_spread) g.axis = -g.axis;
+  g.point = low_spread > high_spread ? high_centre : low_centre;
+  g.confidence *= 0.5;
+  return g;
+}
 
-  const double head_confidence = detail::clamp01(f.task_score);
-  // The tip is the far end of the head and of whatever lies beyond it (a blade's point that
-  // segmentation cut off as a part of its own).
-  ToolPart far_side;
-  for (const auto& p : model.parts)
-    if (&p == &head || (parts > 1 && axis.dot(p.box_centre - head.box_centre) > 0 && axis.dot(p.box_centre - grasp) > 0))
-      far_side.points.insert(far_side.points.end(), p.points.begin(), p.points.end());
-  int tip_count = 0, heel_count = 0;
-  const Vector3 tip = detail::band_centroid(model, far_side, axis, band, 2 * model.voxel_size, &tip_count);
-  const Vector3 heel = detail::band_centroid(model, head, -axis, band, 2 * model.voxel_size, &heel_count);
-  f.tip = {tip, head_confidence * detail::clamp01(tip_count / 3.0), f.action_part};
-  f.heel = {heel, head_confidence * detail::clamp01(heel_count / 3.0), f.action_part};
-  f.action_centre = {head.box_centre, head_confidence, f.action_part};
+struct Blade {
+  Vector3 along, across;  ///< the blade's length (away from the handle) and the way its edge faces
+  Vector3 point;          ///< the edge in the middle of the blade's length
+  int edge_points = 0;
+};
 
-  // The head's face: its thinnest axis, turned so the handle lies on its positive side.
-  Vector3 normal = head.axes.axes.col(2);
-  const double handle_side = normal.dot(grasp - head.box_centre);
-  if (std::abs(handle_side) > 0.5 * model.voxel_size ? handle_side < 0 : normal.dot(head.cavity.up) < 0) normal = -normal;
-  f.face_normal = {normal, detail::clamp01(head.scrape_score), f.action_part};
-  f.scoop_up = {head.cavity.up, detail::clamp01(head.scoop_score), f.action_part};
-
-  // The blade: the head's long in-plane axis; the edge on the side away from the handle's line,
-  // or on the thinner side when the handle is centred.
-  Vector3 along = head.axes.axes.col(0);
-  if (along.dot(axis) < 0) along = -along;
-  Vector3 across = head.axes.axes.col(2).cross(along).normalized();
+/// The blade: the head's long in-plane axis; the edge on the side away from the handle's line,
+/// or on the thinner side when the handle is centred; its point among the extreme points across
+/// within a slice around the middle of its length.
+inline Blade blade_of(const ToolModel& model, const ToolPart& head, const Vector3& axis, const Vector3& grasp, double band) {
+  Blade b;
+  b.along = head.axes.axes.col(0);
+  if (b.along.dot(axis) < 0) b.along = -b.along;
+  const Vector3& along = b.along;
+  Vector3& across = b.across;
+  across = head.axes.axes.col(2).cross(along).normalized();
   const Eigen::RowVectorXd w = [&] {
     Eigen::RowVectorXd out(static_cast<Eigen::Index>(head.points.size()));
     for (std::size_t k = 0; k < head.points.size(); ++k) out(static_cast<Eigen::Index>(k)) = across.dot(model.points.col(head.points[k]) - head.box_centre);
@@ -287,37 +275,88 @@ inline ToolFeatures tool_features(const ToolModel& model, Task task, const ToolF
     };
     if (thickness(-1.0) < thickness(1.0)) across = -across;
   }
-  // The blade point: the edge in the middle of the blade's length (the extreme points across,
-  // among those within a slice around the middle).
-  int edge_count = 0;
-  Vector3 blade_point = head.box_centre;
-  {
-    double t_lo = 1e300, t_hi = -1e300;
-    for (int i : head.points) {
-      t_lo = std::min(t_lo, along.dot(model.points.col(i)));
-      t_hi = std::max(t_hi, along.dot(model.points.col(i)));
-    }
-    const double middle = 0.5 * (t_lo + t_hi), slice = std::max(band, 0.05 * (t_hi - t_lo));
-    double extreme = -1e300;
-    for (int i : head.points)
-      if (std::abs(along.dot(model.points.col(i)) - middle) <= slice) extreme = std::max(extreme, across.dot(model.points.col(i)));
-    Vector3 sum = Vector3::Zero();
-    for (int i : head.points)
-      if (std::abs(along.dot(model.points.col(i)) - middle) <= slice && across.dot(model.points.col(i)) >= extreme - 1.5 * band) {
-        sum += model.points.col(i);
-        ++edge_count;
-      }
-    if (edge_count > 0) blade_point = sum / edge_count;
+  b.point = head.box_centre;
+  double t_lo = 1e300, t_hi = -1e300;
+  for (int i : head.points) {
+    t_lo = std::min(t_lo, along.dot(model.points.col(i)));
+    t_hi = std::max(t_hi, along.dot(model.points.col(i)));
   }
-  const double blade_confidence = detail::clamp01(head.cut_score) * detail::clamp01(edge_count / 5.0);
-  f.blade_point = {blade_point, blade_confidence, f.action_part};
-  f.blade_direction = {along, blade_confidence, f.action_part};
-  f.edge_down = {across, blade_confidence, f.action_part};
+  const double middle = 0.5 * (t_lo + t_hi), slice = std::max(band, 0.05 * (t_hi - t_lo));
+  double extreme = -1e300;
+  for (int i : head.points)
+    if (std::abs(along.dot(model.points.col(i)) - middle) <= slice) extreme = std::max(extreme, across.dot(model.points.col(i)));
+  Vector3 sum = Vector3::Zero();
+  for (int i : head.points)
+    if (std::abs(along.dot(model.points.col(i)) - middle) <= slice && across.dot(model.points.col(i)) >= extreme - 1.5 * band) {
+      sum += model.points.col(i);
+      ++b.edge_points;
+    }
+  if (b.edge_points > 0) b.point = sum / b.edge_points;
+  return b;
+}
+
+}  // namespace detail
+
+/// The features of a segmented tool for a task: which part is held and which acts, the grasp,
+/// tip, heel, face, bowl and blade, and the task frame; `usable` false (with the reason) when no
+/// part looks fit for the task.
+inline ToolFeatures tool_features(const ToolModel& model, Task task, const ToolFeatureOptions& options = {}) {
+  if (model.parts.empty()) throw Error("tool model has no parts");
+  ToolFeatures f;
+  f.task = task;
+  const int parts = static_cast<int>(model.parts.size());
+  const detail::PartChoice choice = detail::choose_parts(model, task);
+  f.handle_part = choice.handle;
+  f.action_part = choice.action;
+  f.task_score = choice.task_score;
+  const ToolPart& handle = model.parts[static_cast<std::size_t>(f.handle_part)];
+  const ToolPart& head = model.parts[static_cast<std::size_t>(f.action_part)];
+  f.usable = f.task_score >= options.min_task_score;
+  if (!f.usable)
+    f.reason = "no part looks fit to " + std::string(to_string(task)) + " (best score " + std::to_string(f.task_score) + ", needs " +
+               std::to_string(options.min_task_score) + ")";
+  const double band = options.band_voxels * model.voxel_size;
+
+  const detail::Grasp g = detail::grasp_of(model, handle, head);
+  const Vector3& axis = g.axis;
+  const Vector3& grasp = g.point;
+  f.major_axis = {axis, g.confidence, -1};
+  f.grasp_point = {grasp, g.confidence, f.handle_part};
+  Vector3 handle_axis = handle.axes.axes.col(0);
+  if (handle_axis.dot(axis) < 0) handle_axis = -handle_axis;
+  f.grasp_frame = {detail::frame_from(grasp, handle_axis, handle.axes.axes.col(1)), g.confidence, f.handle_part};
+
+  const double head_confidence = detail::clamp01(f.task_score);
+  // The tip is the far end of the head and of whatever lies beyond it (a blade's point that
+  // segmentation cut off as a part of its own).
+  ToolPart far_side;
+  for (const auto& p : model.parts)
+    if (&p == &head || (parts > 1 && axis.dot(p.box_centre - head.box_centre) > 0 && axis.dot(p.box_centre - grasp) > 0))
+      far_side.points.insert(far_side.points.end(), p.points.begin(), p.points.end());
+  int tip_count = 0, heel_count = 0;
+  const Vector3 tip = detail::band_centroid(model, far_side, axis, band, 2 * model.voxel_size, &tip_count);
+  const Vector3 heel = detail::band_centroid(model, head, -axis, band, 2 * model.voxel_size, &heel_count);
+  f.tip = {tip, head_confidence * detail::clamp01(tip_count / 3.0), f.action_part};
+  f.heel = {heel, head_confidence * detail::clamp01(heel_count / 3.0), f.action_part};
+  f.action_centre = {head.box_centre, head_confidence, f.action_part};
+
+  // The head's face: its thinnest axis, turned so the handle lies on its positive side.
+  Vector3 normal = head.axes.axes.col(2);
+  const double handle_side = normal.dot(grasp - head.box_centre);
+  if (std::abs(handle_side) > 0.5 * model.voxel_size ? handle_side < 0 : normal.dot(head.cavity.up) < 0) normal = -normal;
+  f.face_normal = {normal, detail::clamp01(head.scrape_score), f.action_part};
+  f.scoop_up = {head.cavity.up, detail::clamp01(head.scoop_score), f.action_part};
+
+  const detail::Blade blade = detail::blade_of(model, head, axis, grasp, band);
+  const double blade_confidence = detail::clamp01(head.cut_score) * detail::clamp01(blade.edge_points / 5.0);
+  f.blade_point = {blade.point, blade_confidence, f.action_part};
+  f.blade_direction = {blade.along, blade_confidence, f.action_part};
+  f.edge_down = {blade.across, blade_confidence, f.action_part};
 
   switch (task) {
     case Task::scoop: f.tool_T_task = {detail::frame_from(head.box_centre, head.cavity.up, axis), f.scoop_up.confidence, f.action_part}; break;
     case Task::scrape: f.tool_T_task = {detail::frame_from(head.box_centre, normal, axis), f.face_normal.confidence, f.action_part}; break;
-    case Task::cut: f.tool_T_task = {detail::frame_from(blade_point, -across, along), blade_confidence, f.action_part}; break;
+    case Task::cut: f.tool_T_task = {detail::frame_from(blade.point, -blade.across, blade.along), blade_confidence, f.action_part}; break;
   }
   return f;
 }

@@ -59,7 +59,7 @@ auto make_cut(const kinematics::Chain& chain, const ToolInHand& tool, const CutS
   const double tip_ahead = (f.tip.value - f.blade_point.value).dot(f.blade_direction.value);
   const double pitch = cut_pitch(scene, std::abs((f.tip.value - f.heel.value).dot(f.blade_direction.value)), p);
   // blade along u (tip-down by the pitch), spine up, edge down
-  const Matrix3d goal_R = rotation_from_x_z(std::cos(pitch) * u - std::sin(pitch) * up, up);
+  const Matrix3d goal_R = rotation_from_axes(0, std::cos(pitch) * u - std::sin(pitch) * up, 2, up);
   // Flat, the edge's middle is driven and comes down where the full-depth edge reaches past the
   // far end; pitched, the tip is driven and comes down past the far end.
   const double reach = pitch > 0 ? 0.0 : p.full_edge_fraction * std::max(0.0, tip_ahead);

@@ -84,11 +84,11 @@ auto make_scoop(const kinematics::Chain& chain, const ToolInHand& tool, const Sc
   const double aperture = 2 * std::min(scene.rim.a, scene.rim.b);
   const Vector3d u = horizontal(scene.far_direction);
   const Vector3d up = Vector3d::UnitZ();
-  const Matrix3d insert_R = rotation_from_x_z(std::cos(p.insert_pitch) * u - std::sin(p.insert_pitch) * up, u);
+  const Matrix3d insert_R = rotation_from_axes(0, std::cos(p.insert_pitch) * u - std::sin(p.insert_pitch) * up, 2, u);
   const double tilt = max_bowl_tilt(scene.bowl_depth, head);
   const double scoop_pitch = std::clamp(p.scoop_pitch, -tilt, tilt), lift_pitch = std::clamp(p.lift_pitch, -tilt, tilt);
-  const Matrix3d scoop_R = rotation_from_x_z(std::cos(scoop_pitch) * u + std::sin(scoop_pitch) * up, up);
-  const Matrix3d lift_R = rotation_from_x_z(std::cos(lift_pitch) * u + std::sin(lift_pitch) * up, up);
+  const Matrix3d scoop_R = rotation_from_axes(0, std::cos(scoop_pitch) * u + std::sin(scoop_pitch) * up, 2, up);
+  const Matrix3d lift_R = rotation_from_axes(0, std::cos(lift_pitch) * u + std::sin(lift_pitch) * up, 2, up);
   // The bowl's centre sweeps from half the sweep behind the rim centre to half of it ahead. In a
   // narrow container (a mug, a jar's neck) the head must fit: going in tip-down its heel stays
   // clear of the near rim, and turned almost level its tip stays clear of the far rim, the lift

@@ -61,7 +61,7 @@ auto make_scrape(const kinematics::Chain& chain, const ToolInHand& tool, const S
   // x: the tool's axis, pointing across the rim into the container and tilted tip-down; z: the
   // face's normal, up; the material sits on the face below.
   const Vector3d x = std::cos(tilt) * inwards - std::sin(tilt) * Vector3d::UnitZ();
-  const Matrix3d goal_R = rotation_from_x_z(x, Vector3d::UnitZ());
+  const Matrix3d goal_R = rotation_from_axes(0, x, 2, Vector3d::UnitZ());
 
   const double drag = std::min(p.drag_length, std::abs((f.action_centre.value - f.heel.value).dot(f.major_axis.value)) + p.drag_beyond);
   std::vector<Goal> goals{{"above", edge + p.above_height * Vector3d::UnitZ(), goal_R},

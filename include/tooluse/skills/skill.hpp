@@ -12,6 +12,7 @@
 #include "tooluse/control/sequence.hpp"
 #include "tooluse/core/error.hpp"
 #include "tooluse/expr.hpp"
+#include "tooluse/geometry/frames.hpp"
 #include "tooluse/perception/types.hpp"
 
 namespace tooluse::skills {
@@ -43,17 +44,6 @@ inline Eigen::Isometry3d gripper_T_tool_from_grasp(const perception::ToolFeature
 
 /// The acting part's length from heel to tip along the tool's major axis.
 inline double head_length(const perception::ToolFeatures& f) { return std::abs((f.tip.value - f.heel.value).dot(f.major_axis.value)); }
-
-/// A rotation with the given x axis and z as close to `z_hint` as the x axis allows.
-inline Matrix3d rotation_from_x_z(const Vector3d& x_axis, const Vector3d& z_hint) {
-  const Vector3d x = x_axis.normalized();
-  Vector3d z = z_hint - z_hint.dot(x) * x;
-  if (z.norm() < 1e-9) z = x.unitOrthogonal();
-  z.normalize();
-  Matrix3d R;
-  R << x, z.cross(x), z;
-  return R;
-}
 
 /// The horizontal unit vector along `v` (world z is up); `fallback` when v is vertical.
 inline Vector3d horizontal(const Vector3d& v, const Vector3d& fallback = Vector3d::UnitX()) {

@@ -26,6 +26,7 @@
 
 #include "tooluse/core/error.hpp"
 #include "tooluse/core/random.hpp"
+#include "tooluse/core/statistics.hpp"
 #include "tooluse/geometry/pca.hpp"
 #include "tooluse/superquadric/estimator.hpp"
 #include "tooluse/superquadric/fit_options.hpp"
@@ -90,18 +91,6 @@ inline Points3 subsample(const Eigen::Ref<const Points3>& points, Eigen::Index c
   Points3 out(3, count);
   for (Eigen::Index i = 0; i < count; ++i) out.col(i) = points.col(order[static_cast<std::size_t>(i)]);
   return out;
-}
-
-inline double median(std::vector<double> values) {
-  const auto mid = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
-  std::nth_element(values.begin(), mid, values.end());
-  return *mid;
-}
-
-inline double percentile(std::vector<double> values, double q) {
-  const auto k = static_cast<std::ptrdiff_t>(q * static_cast<double>(values.size() - 1));
-  std::nth_element(values.begin(), values.begin() + k, values.end());
-  return values[static_cast<std::size_t>(k)];
 }
 
 /// The frame every start is built from, robust to a minority of outliers.
@@ -497,6 +486,138 @@ Candidate refine_with_ceres(const Eigen::Ref<const Points3>& points, const Shape
   return c;
 }
 
+/// Every closed start on the exploration set, then similarity switches (EMS-style) from every
+/// result still improving, each one probed for a few EM steps first; the best candidate found.
+inline Candidate explore_closed(ModelFitter<SuperellipsoidModel>& fitter, const RobustFrame& frame, const Points3& explore,
+                                const FitOptions& options, int& iterations, int& runs) {
+  struct Explored {
+    Candidate candidate;
+    Eigen::VectorXd weights;
+  };
+  std::vector<Explored> pool;
+  for (const auto& start : closed_starts(frame)) {
+    Candidate c = fitter.run(explore, start, iterations, runs);
+    pool.push_back({c, fitter.estimator().weights()});
+  }
+  Candidate best = pool.front().candidate;
+  for (const auto& e : pool)
+    if (better(e.candidate, best)) best = e.candidate;
+  // Starts that ended in the same solution (same likelihood, same semi-axes as a set) switch once.
+  auto same_solution = [&](const Candidate& a, const Candidate& b) {
+    Eigen::Vector3d sa = a.state.shape.head<3>(), sb = b.state.shape.head<3>();
+    std::sort(sa.data(), sa.data() + 3);
+    std::sort(sb.data(), sb.data() + 3);
+    return std::abs(a.report.negative_log_likelihood - b.report.negative_log_likelihood) < 1e-3 * static_cast<double>(explore.cols()) &&
+           (sa - sb).norm() < 1e-2 * sa.norm();
+  };
+  std::vector<Explored> distinct;
+  for (const auto& e : pool) {
+    bool seen = false;
+    for (const auto& d : distinct) seen = seen || same_solution(d.candidate, e.candidate);
+    if (!seen) distinct.push_back(e);
+  }
+  pool = std::move(distinct);
+  const auto probe_points = probe_view(explore);
+  for (int round = 0; options.similarity_switching && round < options.switch_rounds && !pool.empty(); ++round) {
+    std::vector<Explored> improved;
+    for (const auto& e : pool) {
+      if (e.candidate.report.negative_log_likelihood - best.report.negative_log_likelihood >
+          options.switch_source_margin * static_cast<double>(explore.cols()))
+        continue;
+      const double margin = 1e-6 * static_cast<double>(explore.cols());
+      for (const auto& similar : similar_shapes(ModelFitter<SuperellipsoidModel>::from(e.candidate), explore, e.weights)) {
+        // A short probe first: switches that are far behind after a few EM steps are dropped.
+        Candidate c = fitter.run(probe_points, similar, iterations, runs, false, options.probe_iterations);
+        const double behind = c.report.negative_log_likelihood / static_cast<double>(probe_points.cols()) -
+                              e.candidate.report.negative_log_likelihood / static_cast<double>(explore.cols());
+        if (behind > options.probe_margin) continue;
+        c = fitter.run(explore, ModelFitter<SuperellipsoidModel>::from(c), iterations, runs);
+        if (c.report.negative_log_likelihood < e.candidate.report.negative_log_likelihood - margin) {
+          if (better(c, best)) best = c;
+          improved.push_back({c, fitter.estimator().weights()});
+        }
+      }
+    }
+    pool = std::move(improved);
+  }
+  return best;
+}
+
+/// The closed models' finals on the refinement set: the superellipsoid explored, and the tapered
+/// and bent ones started from it with its longest axis as z (they act along z), as asked.
+inline void closed_finals(const RobustFrame& frame, const Points3& explore, const Points3& refine, const FitOptions& options, int& iterations,
+                          int& runs, std::vector<Candidate>& finals) {
+  ModelFitter<SuperellipsoidModel> fitter(frame, options);
+  const Candidate base = explore_closed(fitter, frame, explore, options, iterations, runs);
+  if (options.model != ModelChoice::tapered_superellipsoid && options.model != ModelChoice::bent_superellipsoid) {
+    finals.push_back(fitter.run(refine, ModelFitter<SuperellipsoidModel>::from(base), iterations, runs, true));
+  }
+  const bool any_closed = options.model == ModelChoice::automatic || options.model == ModelChoice::closed_automatic;
+  const bool taper = any_closed || options.model == ModelChoice::tapered_superellipsoid;
+  const bool bend = any_closed || options.model == ModelChoice::bent_superellipsoid;
+  const ShapeState<5> along = longest_axis_as_z(ModelFitter<SuperellipsoidModel>::from(base));
+  if (taper) {
+    ModelFitter<TaperedSuperellipsoidModel> tapered(frame, options);
+    std::vector<ShapeState<7>> starts;
+    for (int k = 0; k < 3; ++k) {  // no taper, and tapering either way
+      ShapeState<7>& s = starts.emplace_back();
+      s.shape << along.shape, 0.3 * (k - 1), 0.3 * (k - 1);
+      s.world_R_shape = along.world_R_shape;
+      s.world_t_shape = along.world_t_shape;
+    }
+    const Candidate best_tapered = best_of_starts(tapered, starts, explore, options, iterations, runs);
+    finals.push_back(tapered.run(refine, ModelFitter<TaperedSuperellipsoidModel>::from(best_tapered), iterations, runs, true));
+  }
+  if (bend) {
+    ModelFitter<BentSuperellipsoidModel> bent(frame, options);
+    std::vector<ShapeState<7>> starts;
+    for (int k = 0; k < 4; ++k) {  // a slight bend towards each side
+      ShapeState<7>& s = starts.emplace_back();
+      s.shape << along.shape, 0.3 / along.shape(2), k * std::numbers::pi / 2;
+      s.world_R_shape = along.world_R_shape;
+      s.world_t_shape = along.world_t_shape;
+    }
+    const Candidate best_bent = best_of_starts(bent, starts, explore, options, iterations, runs);
+    finals.push_back(bent.run(refine, ModelFitter<BentSuperellipsoidModel>::from(best_bent), iterations, runs, true));
+  }
+}
+
+/// The comparison path: Ceres from each closed start on the refinement set, best final cost.
+inline Candidate ceres_final(const RobustFrame& frame, const Points3& refine, const FitOptions& options, int& iterations, int& runs) {
+  if (options.model != ModelChoice::superellipsoid) throw Error("the Ceres backend fits superellipsoids only");
+  Candidate best;
+  best.report.negative_log_likelihood = std::numeric_limits<double>::infinity();
+  for (const auto& start : closed_starts(frame)) {
+    Candidate c = refine_with_ceres<SuperellipsoidModel>(refine, start, frame, options, iterations);
+    ++runs;
+    if (better(c, best)) best = c;
+  }
+  return best;
+}
+
+/// The residual statistics over the whole cloud with the chosen model: an inlier is within 3
+/// sigma of the surface (or, without a mixture's sigma, within 5 % of the size).
+inline void residual_statistics(const Eigen::Ref<const Points3>& cloud, const SuperquadricModel& model, double sigma, double extent,
+                                FitStatistics& out) {
+  double sum2 = 0.0, sum_abs = 0.0;
+  Eigen::Index inliers = 0;
+  const double gate = sigma > 0.0 ? 3.0 * sigma : 0.05 * extent;
+  visit(model, [&](const auto& posed) {
+    for (Eigen::Index i = 0; i < cloud.cols(); ++i) {
+      const double r = posed.radial_distance(cloud.col(i));
+      if (std::abs(r) <= gate) {
+        ++inliers;
+        sum2 += r * r;
+        sum_abs += std::abs(r);
+      }
+    }
+  });
+  out.inlier_ratio = static_cast<double>(inliers) / static_cast<double>(cloud.cols());
+  out.rms_radial = inliers > 0 ? std::sqrt(sum2 / static_cast<double>(inliers)) : 0.0;
+  out.mean_abs_radial = inliers > 0 ? sum_abs / static_cast<double>(inliers) : 0.0;
+  out.sigma = sigma;
+}
+
 }  // namespace detail
 
 /// Fits one superquadric to `cloud` (3 x N, metres). Throws tooluse::Error on empty, non-finite,
@@ -518,116 +639,13 @@ inline FitResult fit(const Eigen::Ref<const Points3>& cloud, const FitOptions& o
   const Points3 explore = subsample(cloud, options.max_explore_points, options.seed);
   const Points3 refine = subsample(cloud, options.max_final_points, options.seed + 1);
 
-  FitResult result;
   int iterations = 0, runs = 0;
   std::vector<Candidate> finals;
-
-  const bool wants_closed = options.model != ModelChoice::superparaboloid;
-  const bool wants_open = options.model == ModelChoice::superparaboloid || options.model == ModelChoice::automatic;
-
   if (options.backend == FitBackend::ceres) {
-    // The comparison path: Ceres from each closed start on the refinement set, best final cost.
-    if (options.model != ModelChoice::superellipsoid) throw Error("the Ceres backend fits superellipsoids only");
-    Candidate best;
-    best.report.negative_log_likelihood = std::numeric_limits<double>::infinity();
-    for (const auto& start : closed_starts(frame)) {
-      Candidate c = refine_with_ceres<SuperellipsoidModel>(refine, start, frame, options, iterations);
-      ++runs;
-      if (better(c, best)) best = c;
-    }
-    finals.push_back(best);
+    finals.push_back(ceres_final(frame, refine, options, iterations, runs));
   } else {
-    if (wants_closed) {
-      ModelFitter<SuperellipsoidModel> fitter(frame, options);
-      // Every start, then similarity switches from every result that is still improving.
-      struct Explored {
-        Candidate candidate;
-        Eigen::VectorXd weights;
-      };
-      std::vector<Explored> pool;
-      for (const auto& start : closed_starts(frame)) {
-        Candidate c = fitter.run(explore, start, iterations, runs);
-        pool.push_back({c, fitter.estimator().weights()});
-      }
-      Candidate best = pool.front().candidate;
-      for (const auto& e : pool)
-        if (better(e.candidate, best)) best = e.candidate;
-      // Starts that ended in the same solution (same likelihood, same semi-axes as a set) switch once.
-      auto same_solution = [&](const Candidate& a, const Candidate& b) {
-        Eigen::Vector3d sa = a.state.shape.head<3>(), sb = b.state.shape.head<3>();
-        std::sort(sa.data(), sa.data() + 3);
-        std::sort(sb.data(), sb.data() + 3);
-        return std::abs(a.report.negative_log_likelihood - b.report.negative_log_likelihood) <
-                   1e-3 * static_cast<double>(explore.cols()) &&
-               (sa - sb).norm() < 1e-2 * sa.norm();
-      };
-      std::vector<Explored> distinct;
-      for (const auto& e : pool) {
-        bool seen = false;
-        for (const auto& d : distinct) seen = seen || same_solution(d.candidate, e.candidate);
-        if (!seen) distinct.push_back(e);
-      }
-      pool = std::move(distinct);
-      const auto probe_points = probe_view(explore);
-      for (int round = 0; options.similarity_switching && round < options.switch_rounds && !pool.empty(); ++round) {
-        std::vector<Explored> improved;
-        for (const auto& e : pool) {
-          if (e.candidate.report.negative_log_likelihood - best.report.negative_log_likelihood >
-              options.switch_source_margin * static_cast<double>(explore.cols()))
-            continue;
-          const double margin = 1e-6 * static_cast<double>(explore.cols());
-          for (const auto& similar : similar_shapes(ModelFitter<SuperellipsoidModel>::from(e.candidate), explore, e.weights)) {
-            // A short probe first: switches that are far behind after a few EM steps are dropped.
-            Candidate c = fitter.run(probe_points, similar, iterations, runs, false, options.probe_iterations);
-            const double behind = c.report.negative_log_likelihood / static_cast<double>(probe_points.cols()) -
-                                  e.candidate.report.negative_log_likelihood / static_cast<double>(explore.cols());
-            if (behind > options.probe_margin) continue;
-            c = fitter.run(explore, ModelFitter<SuperellipsoidModel>::from(c), iterations, runs);
-            if (c.report.negative_log_likelihood < e.candidate.report.negative_log_likelihood - margin) {
-              if (better(c, best)) best = c;
-              improved.push_back({c, fitter.estimator().weights()});
-            }
-          }
-        }
-        pool = std::move(improved);
-      }
-      const Candidate base = best;
-      if (options.model != ModelChoice::tapered_superellipsoid && options.model != ModelChoice::bent_superellipsoid) {
-        finals.push_back(fitter.run(refine, ModelFitter<SuperellipsoidModel>::from(base), iterations, runs, true));
-      }
-      const bool taper = options.model == ModelChoice::tapered_superellipsoid || options.model == ModelChoice::automatic ||
-                         options.model == ModelChoice::closed_automatic;
-      const bool bend = options.model == ModelChoice::bent_superellipsoid || options.model == ModelChoice::automatic ||
-                        options.model == ModelChoice::closed_automatic;
-      // Tapering and bending act along z: start them with the base fit's longest axis as z.
-      const ShapeState<5> along = longest_axis_as_z(ModelFitter<SuperellipsoidModel>::from(base));
-      if (taper) {
-        ModelFitter<TaperedSuperellipsoidModel> tapered(frame, options);
-        std::vector<ShapeState<7>> starts;
-        for (int k = 0; k < 3; ++k) {  // no taper, and tapering either way
-          ShapeState<7>& s = starts.emplace_back();
-          s.shape << along.shape, 0.3 * (k - 1), 0.3 * (k - 1);
-          s.world_R_shape = along.world_R_shape;
-          s.world_t_shape = along.world_t_shape;
-        }
-        const Candidate best_tapered = best_of_starts(tapered, starts, explore, options, iterations, runs);
-        finals.push_back(
-            tapered.run(refine, ModelFitter<TaperedSuperellipsoidModel>::from(best_tapered), iterations, runs, true));
-      }
-      if (bend) {
-        ModelFitter<BentSuperellipsoidModel> bent(frame, options);
-        std::vector<ShapeState<7>> starts;
-        for (int k = 0; k < 4; ++k) {  // a slight bend towards each side
-          ShapeState<7>& s = starts.emplace_back();
-          s.shape << along.shape, 0.3 / along.shape(2), k * std::numbers::pi / 2;
-          s.world_R_shape = along.world_R_shape;
-          s.world_t_shape = along.world_t_shape;
-        }
-        const Candidate best_bent = best_of_starts(bent, starts, explore, options, iterations, runs);
-        finals.push_back(bent.run(refine, ModelFitter<BentSuperellipsoidModel>::from(best_bent), iterations, runs, true));
-      }
-    }
-    if (wants_open) {
+    if (options.model != ModelChoice::superparaboloid) closed_finals(frame, explore, refine, options, iterations, runs, finals);
+    if (options.model == ModelChoice::superparaboloid || options.model == ModelChoice::automatic) {
       ModelFitter<SuperparaboloidModel> fitter(frame, options);
       const Candidate best = best_of_starts(fitter, open_starts(frame), explore, options, iterations, runs);
       Candidate open = fitter.run(refine, ModelFitter<SuperparaboloidModel>::from(best), iterations, runs, true);
@@ -647,32 +665,14 @@ inline FitResult fit(const Eigen::Ref<const Points3>& cloud, const FitOptions& o
       chosen_bic = bic;
     }
   }
+  FitResult result;
   result.model = to_model(*chosen);
   result.iterations = iterations;
   result.starts = runs;
   result.status = chosen->report.em_iterations >= options.refine_estimator.max_em_iterations ? FitStatus::iteration_limit
                                                                                       : FitStatus::converged;
-
-  // Statistics over the whole cloud with the chosen model's mixture.
   const double sigma = options.backend == FitBackend::native ? chosen->report.sigma : 0.0;
-  double sum2 = 0.0, sum_abs = 0.0;
-  Eigen::Index inliers = 0;
-  visit(result.model, [&](const auto& posed) {
-    for (Eigen::Index i = 0; i < cloud.cols(); ++i) {
-      const double r = posed.radial_distance(cloud.col(i));
-      // An inlier is within 3 sigma of the surface (or, for the Ceres path, within 5 % of the size).
-      const double gate = sigma > 0.0 ? 3.0 * sigma : 0.05 * frame.extent;
-      if (std::abs(r) <= gate) {
-        ++inliers;
-        sum2 += r * r;
-        sum_abs += std::abs(r);
-      }
-    }
-  });
-  result.residuals.inlier_ratio = static_cast<double>(inliers) / static_cast<double>(cloud.cols());
-  result.residuals.rms_radial = inliers > 0 ? std::sqrt(sum2 / static_cast<double>(inliers)) : 0.0;
-  result.residuals.mean_abs_radial = inliers > 0 ? sum_abs / static_cast<double>(inliers) : 0.0;
-  result.residuals.sigma = sigma;
+  residual_statistics(cloud, result.model, sigma, frame.extent, result.residuals);
   result.residuals.bic = chosen_bic;
   result.time_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count();
   return result;
