@@ -30,3 +30,16 @@ TEST_CASE("percentile refuses an empty sample and a fraction outside [0, 1]", "[
   CHECK_THROWS_WITH(tooluse::percentile({1.0}, 1.5), "tooluse: percentile fraction must lie in [0, 1]");
   CHECK_THROWS(tooluse::percentile({1.0}, std::nan("")));
 }
+
+TEST_CASE("trimmed_range cuts the same count from both ends of the sorted sample", "[core][statistics]") {
+  std::vector<double> sample(201);
+  for (std::size_t i = 0; i < sample.size(); ++i) sample[i] = static_cast<double>((i * 37) % 201);  // 0..200, shuffled
+  const auto [low, high] = tooluse::trimmed_range(sample, 0.01);  // floor(0.01 * 200) = 2 from each end
+  CHECK(low == 2.0);
+  CHECK(high == 198.0);
+  const auto [all_low, all_high] = tooluse::trimmed_range(sample, 0.0);
+  CHECK(all_low == 0.0);
+  CHECK(all_high == 200.0);
+  CHECK_THROWS_WITH(tooluse::trimmed_range({}, 0.1), "tooluse: trimmed range of an empty sample");
+  CHECK_THROWS_WITH(tooluse::trimmed_range({1.0}, 0.6), "tooluse: trimmed range fraction must lie in [0, 0.5]");
+}

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <utility>
 #include <vector>
 
 #include "tooluse/core/error.hpp"
@@ -22,5 +23,17 @@ inline double percentile(std::vector<double> values, double q) {
 
 /// percentile(values, 0.5).
 inline double median(std::vector<double> values) { return percentile(std::move(values), 0.5); }
+
+/// The range left when floor(fraction (n - 1)) values are cut from each end of the sorted sample
+/// (the same count from both: a symmetric trim), as (low, high).
+inline std::pair<double, double> trimmed_range(std::vector<double> values, double fraction) {
+  if (values.empty()) throw Error("trimmed range of an empty sample");
+  if (!(fraction >= 0.0 && fraction <= 0.5)) throw Error("trimmed range fraction must lie in [0, 0.5]");
+  const std::size_t last = values.size() - 1, cut = static_cast<std::size_t>(fraction * static_cast<double>(last));
+  std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(cut), values.end());
+  const double low = values[cut];
+  std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(last - cut), values.end());
+  return {low, values[last - cut]};
+}
 
 }  // namespace tooluse

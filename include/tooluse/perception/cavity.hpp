@@ -18,6 +18,93 @@
 
 namespace tooluse::perception {
 
+namespace detail {
+
+/// The highest point of a cloud over each cell of a grid across z, with two empty cells of margin
+/// each side; -inf where no point lies.
+struct HeightField {
+  int nx = 0, ny = 0;
+  double size = 0;                ///< the cell's side
+  std::vector<double> top;        ///< highest z over the 3 x 3 neighbourhood (closes one-cell gaps)
+  std::vector<int> top_point;     ///< the point that gave it
+  std::vector<char> occupied;     ///< a point lies in the cell itself
+};
+
+/// `local` has z along the direction that is up. The top surface of a sparse cloud has gaps
+/// through which the underside shows; a 3 x 3 maximum closes gaps of one cell (and costs a cell
+/// of the cavity's width). At most 400 x 400 cells.
+inline HeightField height_field(const Points3& local, double cell) {
+  const Eigen::Vector3d lo = local.rowwise().minCoeff(), hi = local.rowwise().maxCoeff();
+  HeightField f;
+  f.size = std::max(cell, std::max(hi.x() - lo.x(), hi.y() - lo.y()) / 400.0);
+  f.nx = static_cast<int>(std::floor((hi.x() - lo.x()) / f.size)) + 5;
+  f.ny = static_cast<int>(std::floor((hi.y() - lo.y()) / f.size)) + 5;
+  const int nx = f.nx, ny = f.ny;
+  constexpr double kEmpty = -std::numeric_limits<double>::infinity();
+  std::vector<double> raw(static_cast<std::size_t>(nx * ny), kEmpty);
+  std::vector<int> raw_point(static_cast<std::size_t>(nx * ny), -1);
+  for (Eigen::Index i = 0; i < local.cols(); ++i) {
+    const int x = static_cast<int>(std::floor((local(0, i) - lo.x()) / f.size)) + 2;
+    const int y = static_cast<int>(std::floor((local(1, i) - lo.y()) / f.size)) + 2;
+    const std::size_t c = static_cast<std::size_t>(y * nx + x);
+    if (local(2, i) > raw[c]) {
+      raw[c] = local(2, i);
+      raw_point[c] = static_cast<int>(i);
+    }
+  }
+  f.top.assign(raw.size(), kEmpty);
+  f.top_point.assign(raw.size(), -1);
+  f.occupied.resize(raw.size());
+  for (std::size_t c = 0; c < raw.size(); ++c) f.occupied[c] = raw_point[c] >= 0;
+  for (int y = 1; y + 1 < ny; ++y)
+    for (int x = 1; x + 1 < nx; ++x)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const std::size_t from = static_cast<std::size_t>((y + dy) * nx + x + dx), to = static_cast<std::size_t>(y * nx + x);
+          if (raw[from] > f.top[to]) {
+            f.top[to] = raw[from];
+            f.top_point[to] = raw_point[from];
+          }
+        }
+  return f;
+}
+
+/// Priority flood from the border: a cell's water level is the lowest rim over which water from
+/// it could escape. Empty cells are at -inf: water runs through them when they connect to the
+/// border, and fills them when they are enclosed.
+inline std::vector<double> water_levels(const HeightField& f) {
+  const int nx = f.nx, ny = f.ny;
+  std::vector<double> level(f.top.size(), std::numeric_limits<double>::infinity());
+  std::vector<char> done(f.top.size(), 0);
+  using Item = std::pair<double, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
+  for (int y = 0; y < ny; ++y)
+    for (int x = 0; x < nx; ++x)
+      if (x == 0 || y == 0 || x == nx - 1 || y == ny - 1) {
+        const int c = y * nx + x;
+        level[static_cast<std::size_t>(c)] = f.top[static_cast<std::size_t>(c)];
+        done[static_cast<std::size_t>(c)] = 1;
+        queue.push({f.top[static_cast<std::size_t>(c)], c});
+      }
+  while (!queue.empty()) {
+    const auto [water, c] = queue.top();
+    queue.pop();
+    const int x = c % nx, y = c / nx;
+    const int neighbours[4][2] = {{x + 1, y}, {x - 1, y}, {x, y + 1}, {x, y - 1}};
+    for (const auto& n : neighbours) {
+      if (n[0] < 0 || n[1] < 0 || n[0] >= nx || n[1] >= ny) continue;
+      const std::size_t m = static_cast<std::size_t>(n[1] * nx + n[0]);
+      if (done[m]) continue;
+      done[m] = 1;
+      level[m] = std::max(water, f.top[m]);
+      queue.push({level[m], static_cast<int>(m)});
+    }
+  }
+  return level;
+}
+
+}  // namespace detail
+
 /// `cell` is the raster size (a few times the point spacing). Cells without points inside the
 /// surface's outline hold water down to the lowest point seen: a hole in a partial scan does not
 /// drain a bowl, only an open edge does.
@@ -33,84 +120,26 @@ inline Cavity cavity_along(const Eigen::Ref<const Points3>& points, const Vector
   R.row(1) = e2.transpose();
   R.row(2) = out.up.transpose();
   const Points3 local = R * points;
-  const Eigen::Vector3d lo = local.rowwise().minCoeff(), hi = local.rowwise().maxCoeff();
-  const double span = std::max(hi.x() - lo.x(), hi.y() - lo.y());
-  const double size = std::max(cell, span / 400.0);  // at most 400 x 400 cells
-  const int nx = static_cast<int>(std::floor((hi.x() - lo.x()) / size)) + 5;  // two empty cells of margin each side
-  const int ny = static_cast<int>(std::floor((hi.y() - lo.y()) / size)) + 5;
-  constexpr double kEmpty = -std::numeric_limits<double>::infinity();
-  std::vector<double> raw(static_cast<std::size_t>(nx * ny), kEmpty);
-  std::vector<int> raw_point(static_cast<std::size_t>(nx * ny), -1);
-  for (Eigen::Index i = 0; i < local.cols(); ++i) {
-    const int x = static_cast<int>(std::floor((local(0, i) - lo.x()) / size)) + 2;
-    const int y = static_cast<int>(std::floor((local(1, i) - lo.y()) / size)) + 2;
-    const std::size_t c = static_cast<std::size_t>(y * nx + x);
-    if (local(2, i) > raw[c]) {
-      raw[c] = local(2, i);
-      raw_point[c] = static_cast<int>(i);
-    }
-  }
-  // The top surface of a sparse cloud has gaps through which the underside shows; a 3 x 3
-  // maximum closes gaps of one cell (and costs a cell of the cavity's width).
-  std::vector<double> top(raw.size(), kEmpty);
-  std::vector<int> top_point(raw.size(), -1);
-  for (int y = 1; y + 1 < ny; ++y)
-    for (int x = 1; x + 1 < nx; ++x)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-          const std::size_t from = static_cast<std::size_t>((y + dy) * nx + x + dx), to = static_cast<std::size_t>(y * nx + x);
-          if (raw[from] > top[to]) {
-            top[to] = raw[from];
-            top_point[to] = raw_point[from];
-          }
-        }
-  // Priority flood from the border: a cell's water level is the lowest rim over which water
-  // from it could escape. Empty cells are at -inf: water runs through them when they connect to
-  // the border, and fills them when they are enclosed.
-  std::vector<double> level(top.size(), std::numeric_limits<double>::infinity());
-  std::vector<char> done(top.size(), 0);
-  using Item = std::pair<double, int>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
-  for (int y = 0; y < ny; ++y)
-    for (int x = 0; x < nx; ++x)
-      if (x == 0 || y == 0 || x == nx - 1 || y == ny - 1) {
-        const int c = y * nx + x;
-        level[static_cast<std::size_t>(c)] = top[static_cast<std::size_t>(c)];
-        done[static_cast<std::size_t>(c)] = 1;
-        queue.push({top[static_cast<std::size_t>(c)], c});
-      }
-  while (!queue.empty()) {
-    const auto [water, c] = queue.top();
-    queue.pop();
-    const int x = c % nx, y = c / nx;
-    const int neighbours[4][2] = {{x + 1, y}, {x - 1, y}, {x, y + 1}, {x, y - 1}};
-    for (const auto& n : neighbours) {
-      if (n[0] < 0 || n[1] < 0 || n[0] >= nx || n[1] >= ny) continue;
-      const std::size_t m = static_cast<std::size_t>(n[1] * nx + n[0]);
-      if (done[m]) continue;
-      done[m] = 1;
-      level[m] = std::max(water, top[m]);
-      queue.push({level[m], static_cast<int>(m)});
-    }
-  }
-  const double floor = lo.z();
+  const detail::HeightField f = detail::height_field(local, cell);
+  const std::vector<double> level = detail::water_levels(f);
+  const double floor = local.row(2).minCoeff(), area = f.size * f.size;
   double deepest = 0;
-  std::vector<double> depth(top.size(), 0.0);
-  for (std::size_t c = 0; c < top.size(); ++c) {
-    if (raw_point[c] >= 0) out.footprint += size * size;
+  std::vector<double> depth(f.top.size(), 0.0);
+  for (std::size_t c = 0; c < f.top.size(); ++c) {
+    if (f.occupied[c]) out.footprint += area;
     if (!std::isfinite(level[c])) continue;
-    depth[c] = level[c] - std::max(top[c], floor);
+    depth[c] = level[c] - std::max(f.top[c], floor);
     if (!(depth[c] > 0)) continue;
-    out.volume += depth[c] * size * size;
-    if (depth[c] > deepest && top_point[c] >= 0) {
+    out.volume += depth[c] * area;
+    if (depth[c] > deepest && f.top_point[c] >= 0) {
       deepest = depth[c];
       out.spill_height = level[c];
-      out.deepest = points.col(top_point[c]);
+      out.deepest = points.col(f.top_point[c]);
     }
   }
   out.max_depth = deepest;
   for (double d : depth)
-    if (d > deepest / 3) out.wet_area += size * size;
+    if (d > deepest / 3) out.wet_area += area;
   return out;
 }
 

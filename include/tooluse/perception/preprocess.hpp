@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "tooluse/core/error.hpp"
+#include "tooluse/core/statistics.hpp"
 #include "tooluse/geometry/points.hpp"
 #include "tooluse/perception/types.hpp"
 
@@ -94,76 +95,58 @@ inline double diagonal_of(const Eigen::Ref<const Points3>& points) {
 inline double robust_diagonal(const Eigen::Ref<const Points3>& points) {
   Vector3 span;
   for (int k = 0; k < 3; ++k) {
-    const Eigen::VectorXd row = points.row(k).transpose();
-    std::vector<double> v(row.data(), row.data() + row.size());
-    std::sort(v.begin(), v.end());
-    const std::size_t m = v.size() - 1, cut = static_cast<std::size_t>(0.005 * static_cast<double>(m));
-    span(k) = v[m - cut] - v[cut];
+    const auto [low, high] = trimmed_range({points.row(k).begin(), points.row(k).end()}, 0.005);
+    span(k) = high - low;
   }
   return span.norm();
 }
 
-inline PreparedCloud preprocess(const Eigen::Ref<const Points3>& raw, const PreprocessOptions& options = {}) {
-  require_finite_points(raw, "cloud");
-  if (raw.cols() < options.min_points)
-    throw Error("cloud has " + std::to_string(raw.cols()) + " points; at least " + std::to_string(options.min_points) + " are needed");
-  PreparedCloud out;
-  out.input_points = raw.cols();
-  // Work relative to the cloud's centre: PCL stores floats, and absolute coordinates far from the
-  // origin would cost precision.
-  const Vector3 offset = 0.5 * (raw.rowwise().maxCoeff() + raw.rowwise().minCoeff());
-  const Points3 centred = raw.colwise() - offset;
-  out.diagonal = robust_diagonal(centred);
-  if (auto w = scale_warning(out.diagonal)) out.warnings.push_back(*w);
-  out.voxel_size = options.voxel_size > 0 ? options.voxel_size : out.diagonal / options.voxels_per_diagonal;
+namespace detail {
 
+/// PCL's voxel grid over the centred cloud; one coarser pass when it leaves more than
+/// `max_voxels` (a surface's voxel count goes with 1 / leaf^2). `voxel_size` is updated.
+inline Points3 voxelise(const Points3& centred, double& voxel_size, const PreprocessOptions& options) {
   pcl::VoxelGrid<pcl::PointXYZ> grid;
-  grid.setInputCloud(detail::to_pcl(centred));
+  grid.setInputCloud(to_pcl(centred));
   pcl::PointCloud<pcl::PointXYZ> voxels;
   for (int pass = 0; pass < 2; ++pass) {
-    const float leaf = static_cast<float>(out.voxel_size);
+    const float leaf = static_cast<float>(voxel_size);
     grid.setLeafSize(leaf, leaf, leaf);
     grid.filter(voxels);
-    // A surface's voxel count goes with 1 / leaf^2: one coarser pass keeps the cost bounded.
     if (options.voxel_size > 0 || options.max_voxels <= 0 || static_cast<int>(voxels.size()) <= options.max_voxels) break;
-    out.voxel_size *= std::sqrt(static_cast<double>(voxels.size()) / options.max_voxels);
+    voxel_size *= std::sqrt(static_cast<double>(voxels.size()) / options.max_voxels);
   }
   Points3 points(3, static_cast<Eigen::Index>(voxels.size()));
   for (std::size_t i = 0; i < voxels.size(); ++i) points.col(static_cast<Eigen::Index>(i)) = voxels[i].getVector3fMap().cast<double>();
-  if (points.cols() < options.min_points)
-    throw Error("cloud has only " + std::to_string(points.cols()) + " voxels of " + std::to_string(out.voxel_size) +
-                " (too small or too sparse for its size)");
+  return points;
+}
 
-  // Statistical outlier removal on the voxels: a voxel whose mean distance to its neighbours is
-  // far above the cloud's typical one is a stray.
-  const int k = std::min<int>(options.normal_neighbours, static_cast<int>(points.cols()) - 1);
-  if (options.remove_outliers) {
-    const int m = std::min<int>(options.outlier_neighbours, static_cast<int>(points.cols()) - 1);
-    const Neighbours near(points, m + 1);
-    Eigen::VectorXd mean_distance(points.cols());
-    for (Eigen::Index i = 0; i < points.cols(); ++i) {
-      double sum = 0;
-      for (int j = 1; j <= m; ++j) sum += std::sqrt(near.squared_distance(i, j));
-      mean_distance(i) = sum / m;
-    }
-    const double mu = mean_distance.mean();
-    const double sigma = std::sqrt((mean_distance.array() - mu).square().mean());
-    std::vector<Eigen::Index> kept;
-    for (Eigen::Index i = 0; i < points.cols(); ++i)
-      if (mean_distance(i) <= mu + options.outlier_std_ratio * sigma) kept.push_back(i);
-    out.outliers_removed = points.cols() - static_cast<Eigen::Index>(kept.size());
-    Points3 clean(3, static_cast<Eigen::Index>(kept.size()));
-    for (std::size_t j = 0; j < kept.size(); ++j) clean.col(static_cast<Eigen::Index>(j)) = points.col(kept[j]);
-    points = std::move(clean);
-    if (points.cols() < options.min_points) throw Error("cloud has too few points left after outlier removal");
+/// Statistical outlier removal: a point whose mean distance to its `neighbours` nearest is more
+/// than `std_ratio` standard deviations above the cloud's mean of it is a stray.
+inline Points3 without_outliers(const Points3& points, int neighbours, double std_ratio) {
+  const int m = std::min<int>(neighbours, static_cast<int>(points.cols()) - 1);
+  const Neighbours near(points, m + 1);
+  Eigen::VectorXd mean_distance(points.cols());
+  for (Eigen::Index i = 0; i < points.cols(); ++i) {
+    double sum = 0;
+    for (int j = 1; j <= m; ++j) sum += std::sqrt(near.squared_distance(i, j));
+    mean_distance(i) = sum / m;
   }
+  const double mu = mean_distance.mean();
+  const double sigma = std::sqrt((mean_distance.array() - mu).square().mean());
+  std::vector<Eigen::Index> kept;
+  for (Eigen::Index i = 0; i < points.cols(); ++i)
+    if (mean_distance(i) <= mu + std_ratio * sigma) kept.push_back(i);
+  return points(Eigen::all, kept);
+}
 
-  // Normals from the nearest neighbours; oriented away from the centre of a neighbourhood twice
-  // as wide (which sits inside thin plates and convex pieces), from the cloud's centroid where
-  // that is flat, or towards the viewpoint when one is given.
+/// Normals from the k nearest neighbours; oriented away from the centre of a neighbourhood twice
+/// as wide (which sits inside thin plates and convex pieces), from the cloud's centroid where that
+/// is flat, or towards `viewpoint` (in the points' frame) when one is given.
+inline Points3 oriented_normals(const Points3& points, int k, double voxel_size, const std::optional<Vector3>& viewpoint) {
   const Neighbours near(points, std::min<int>(2 * k + 1, static_cast<int>(points.cols())));
   const Vector3 centroid = points.rowwise().mean();
-  out.normals.resize(3, points.cols());
+  Points3 normals(3, points.cols());
   for (Eigen::Index i = 0; i < points.cols(); ++i) {
     Vector3 mean = Vector3::Zero(), wide = Vector3::Zero();
     for (int j = 0; j <= k; ++j) mean += points.col(near.index(i, j));
@@ -180,14 +163,46 @@ inline PreparedCloud preprocess(const Eigen::Ref<const Points3>& raw, const Prep
     if (!normal.allFinite()) normal = Vector3::UnitZ();
     const Vector3 p = points.col(i);
     double side;
-    if (options.viewpoint) {
-      side = normal.dot(*options.viewpoint - offset - p);
+    if (viewpoint) {
+      side = normal.dot(*viewpoint - p);
     } else {
       side = normal.dot(p - wide);
-      if (std::abs(side) < 0.05 * out.voxel_size) side = normal.dot(p - centroid);
+      if (std::abs(side) < 0.05 * voxel_size) side = normal.dot(p - centroid);
     }
-    out.normals.col(i) = side < 0 ? Vector3(-normal) : normal;
+    normals.col(i) = side < 0 ? Vector3(-normal) : normal;
   }
+  return normals;
+}
+
+}  // namespace detail
+
+/// The cloud voxelised, cleaned of strays and given oriented normals; its scale checked.
+inline PreparedCloud preprocess(const Eigen::Ref<const Points3>& raw, const PreprocessOptions& options = {}) {
+  require_finite_points(raw, "cloud");
+  if (raw.cols() < options.min_points)
+    throw Error("cloud has " + std::to_string(raw.cols()) + " points; at least " + std::to_string(options.min_points) + " are needed");
+  PreparedCloud out;
+  out.input_points = raw.cols();
+  // Work relative to the cloud's centre: PCL stores floats, and absolute coordinates far from the
+  // origin would cost precision.
+  const Vector3 offset = 0.5 * (raw.rowwise().maxCoeff() + raw.rowwise().minCoeff());
+  const Points3 centred = raw.colwise() - offset;
+  out.diagonal = robust_diagonal(centred);
+  if (auto w = scale_warning(out.diagonal)) out.warnings.push_back(*w);
+  out.voxel_size = options.voxel_size > 0 ? options.voxel_size : out.diagonal / options.voxels_per_diagonal;
+  Points3 points = detail::voxelise(centred, out.voxel_size, options);
+  if (points.cols() < options.min_points)
+    throw Error("cloud has only " + std::to_string(points.cols()) + " voxels of " + std::to_string(out.voxel_size) +
+                " (too small or too sparse for its size)");
+  if (options.remove_outliers) {
+    Points3 clean = detail::without_outliers(points, options.outlier_neighbours, options.outlier_std_ratio);
+    out.outliers_removed = points.cols() - clean.cols();
+    points = std::move(clean);
+    if (points.cols() < options.min_points) throw Error("cloud has too few points left after outlier removal");
+  }
+  const int k = std::min<int>(options.normal_neighbours, static_cast<int>(points.cols()) - 1);
+  const std::optional<Vector3> viewpoint = options.viewpoint ? std::optional<Vector3>(*options.viewpoint - offset) : std::nullopt;
+  out.normals = detail::oriented_normals(points, k, out.voxel_size, viewpoint);
   out.points = points.colwise() + offset;
   return out;
 }

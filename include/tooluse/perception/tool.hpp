@@ -12,8 +12,10 @@
 #include <cmath>
 #include <map>
 #include <string>
+#include <tuple>
 #include <vector>
 
+#include "tooluse/core/statistics.hpp"
 #include "tooluse/core/task.hpp"
 #include "tooluse/geometry/frames.hpp"
 #include "tooluse/geometry/pca.hpp"
@@ -37,12 +39,7 @@ inline void describe_part(ToolPart& part, const Points3& points, double voxel, c
   // not make a blade thick.
   Vector3 lo, hi;
   for (int k = 0; k < 3; ++k) {
-    const Eigen::VectorXd row = local.row(k).transpose();
-    std::vector<double> v(row.data(), row.data() + row.size());
-    std::sort(v.begin(), v.end());
-    const std::size_t m = v.size() - 1;
-    lo(k) = v[static_cast<std::size_t>(0.01 * static_cast<double>(m))];
-    hi(k) = v[m - static_cast<std::size_t>(0.01 * static_cast<double>(m))];
+    std::tie(lo(k), hi(k)) = trimmed_range({local.row(k).begin(), local.row(k).end()}, 0.01);
   }
   part.extent = hi - lo;
   part.box_centre = part.axes.centroid + part.axes.axes * (0.5 * (lo + hi));
