@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "tooluse/core/error.hpp"
@@ -52,91 +53,31 @@ class Chain {
     Chain chain;
     chain.root_ = root_link;
     chain.tip_ = tip_link;
-    const int root = robot.link_index(root_link);
-    const int tip = robot.link_index(tip_link);
-    auto path_to_root = [&](int link) {
-      std::vector<int> joints;  // joints from link up to the tree's root
-      while (robot.links()[link].parent_joint >= 0) {
-        const int j = robot.links()[link].parent_joint;
-        joints.push_back(j);
-        link = robot.joints()[j].parent_link;
-      }
-      return joints;
-    };
-    std::vector<int> up = path_to_root(root), down = path_to_root(tip);
-    while (!up.empty() && !down.empty() && up.back() == down.back()) {  // drop the common part
-      up.pop_back();
-      down.pop_back();
-    }
-    std::reverse(down.begin(), down.end());
-
+    const auto [up, down] = joint_path(robot, robot.link_index(root_link), robot.link_index(tip_link));
     Eigen::Isometry3d pending = Eigen::Isometry3d::Identity();  // fixed transform not yet used
-    int segment = -1;
     chain.frames_.push_back({root_link, -1, Eigen::Isometry3d::Identity()});
-    auto add_moving = [&](const Joint& joint, const Eigen::Isometry3d& before, double direction) {
-      ChainSegment s;
-      s.joint_name = joint.name;
-      s.prismatic = joint.type == JointType::prismatic;
-      s.previous_T_joint = before;
-      s.origin_rotation_is_identity = before.linear().isIdentity(0.0);
-      s.axis = joint.axis;
-      for (int k = 0; k < 3; ++k) {
-        if (std::abs(std::abs(s.axis[k]) - 1.0) == 0.0) {
-          s.unit_axis = k;
-          s.unit_axis_sign = s.axis[k] > 0 ? 1.0 : -1.0;
-        }
-      }
-      const Joint* master = &joint;
-      s.multiplier = direction;
-      s.offset = 0.0;
-      if (joint.mimic) {
-        master = &robot.joint(joint.mimic->joint);
-        s.multiplier = direction * joint.mimic->multiplier;
-        s.offset = direction * joint.mimic->offset;
-      }
-      s.variable = chain.variable_for(*master);
-      chain.segments_.push_back(s);
-      ++segment;
-    };
     for (int j : up) {  // child → parent: inverse of (origin · motion) = motion(−value) · origin⁻¹
       const Joint& joint = robot.joints()[j];
       if (joint.type != JointType::fixed) {
-        add_moving(joint, pending, -1.0);
+        chain.add_segment(robot, joint, pending, -1.0);
         pending = joint.parent_T_joint.inverse();
       } else {
         pending = pending * joint.parent_T_joint.inverse();
       }
-      chain.frames_.push_back({robot.links()[joint.parent_link].name, segment, pending});
+      chain.frames_.push_back({robot.links()[joint.parent_link].name, chain.last_segment(), pending});
     }
     for (int j : down) {
       const Joint& joint = robot.joints()[j];
       if (joint.type != JointType::fixed) {
-        add_moving(joint, pending * joint.parent_T_joint, 1.0);
+        chain.add_segment(robot, joint, pending * joint.parent_T_joint, 1.0);
         pending = Eigen::Isometry3d::Identity();
       } else {
         pending = pending * joint.parent_T_joint;
       }
-      chain.frames_.push_back({robot.links()[joint.child_link].name, segment, pending});
+      chain.frames_.push_back({robot.links()[joint.child_link].name, chain.last_segment(), pending});
     }
     chain.last_T_tip_ = pending;
-    // Links hanging off the path by fixed joints (tool frames, sensor frames) are reachable too.
-    for (std::size_t i = 0; i < chain.frames_.size(); ++i) {
-      const ChainFrame on_path = chain.frames_[i];
-      std::vector<std::pair<int, Eigen::Isometry3d>> stack{{robot.link_index(on_path.link_name), on_path.segment_T_link}};
-      while (!stack.empty()) {
-        auto [link, T] = stack.back();
-        stack.pop_back();
-        for (int c : robot.links()[link].child_joints) {
-          const Joint& joint = robot.joints()[c];
-          if (joint.type != JointType::fixed) continue;
-          const std::string& child = robot.links()[joint.child_link].name;
-          if (chain.has_frame(child)) continue;
-          const Eigen::Isometry3d Tc = T * joint.parent_T_joint;
-          chain.frames_.push_back({child, on_path.segment, Tc});
-          stack.push_back({joint.child_link, Tc});
-        }
-      }
-    }
+    chain.add_fixed_branches(robot);
     return chain;
   }
 
@@ -169,6 +110,76 @@ class Chain {
   }
 
  private:
+  /// The joints from `root` up to the common ancestor (child to parent) and from there down to
+  /// `tip` (parent to child).
+  static std::pair<std::vector<int>, std::vector<int>> joint_path(const RobotModel& robot, int root, int tip) {
+    auto path_to_root = [&](int link) {
+      std::vector<int> joints;  // joints from link up to the tree's root
+      while (robot.links()[link].parent_joint >= 0) {
+        const int j = robot.links()[link].parent_joint;
+        joints.push_back(j);
+        link = robot.joints()[j].parent_link;
+      }
+      return joints;
+    };
+    std::vector<int> up = path_to_root(root), down = path_to_root(tip);
+    while (!up.empty() && !down.empty() && up.back() == down.back()) {  // drop the common part
+      up.pop_back();
+      down.pop_back();
+    }
+    std::reverse(down.begin(), down.end());
+    return {up, down};
+  }
+
+  int last_segment() const { return static_cast<int>(segments_.size()) - 1; }
+
+  /// A moving joint as the next segment; a mimic joint drives its master's variable.
+  void add_segment(const RobotModel& robot, const Joint& joint, const Eigen::Isometry3d& before, double direction) {
+    ChainSegment s;
+    s.joint_name = joint.name;
+    s.prismatic = joint.type == JointType::prismatic;
+    s.previous_T_joint = before;
+    s.origin_rotation_is_identity = before.linear().isIdentity(0.0);
+    s.axis = joint.axis;
+    for (int k = 0; k < 3; ++k) {
+      if (std::abs(std::abs(s.axis[k]) - 1.0) == 0.0) {
+        s.unit_axis = k;
+        s.unit_axis_sign = s.axis[k] > 0 ? 1.0 : -1.0;
+      }
+    }
+    const Joint* master = &joint;
+    s.multiplier = direction;
+    s.offset = 0.0;
+    if (joint.mimic) {
+      master = &robot.joint(joint.mimic->joint);
+      s.multiplier = direction * joint.mimic->multiplier;
+      s.offset = direction * joint.mimic->offset;
+    }
+    s.variable = variable_for(*master);
+    segments_.push_back(s);
+  }
+
+  /// Links hanging off the path by fixed joints (tool frames, sensor frames) are reachable too.
+  void add_fixed_branches(const RobotModel& robot) {
+    for (std::size_t i = 0; i < frames_.size(); ++i) {
+      const ChainFrame on_path = frames_[i];
+      std::vector<std::pair<int, Eigen::Isometry3d>> stack{{robot.link_index(on_path.link_name), on_path.segment_T_link}};
+      while (!stack.empty()) {
+        auto [link, T] = stack.back();
+        stack.pop_back();
+        for (int c : robot.links()[link].child_joints) {
+          const Joint& joint = robot.joints()[c];
+          if (joint.type != JointType::fixed) continue;
+          const std::string& child = robot.links()[joint.child_link].name;
+          if (has_frame(child)) continue;
+          const Eigen::Isometry3d Tc = T * joint.parent_T_joint;
+          frames_.push_back({child, on_path.segment, Tc});
+          stack.push_back({joint.child_link, Tc});
+        }
+      }
+    }
+  }
+
   int variable_for(const Joint& master) {
     for (int i = 0; i < dof(); ++i)
       if (variable_names_[i] == master.name) return i;

@@ -81,17 +81,14 @@ inline Shape to_shape(const urdf::Pose& origin, const urdf::GeometrySharedPtr& g
   return s;
 }
 
-}  // namespace detail
-
-/// Parses URDF text. Throws tooluse::Error with urdfdom's own diagnosis (missing links, two roots,
-/// unparsable numbers, unknown joint types) or the model's checks (see RobotModel::build).
-inline RobotModel parse_urdf(std::string_view urdf_text, const std::string& source = "URDF text") {
+/// urdfdom's model of the text; its console messages are collected into the error.
+inline urdf::ModelInterfaceSharedPtr parse_with_urdfdom(std::string_view urdf_text, const std::string& source) {
   urdf::ModelInterfaceSharedPtr urdf_model;
   std::string messages;
   {
     static std::mutex console_mutex;  // console_bridge's handler is process-wide
     const std::lock_guard<std::mutex> lock(console_mutex);
-    detail::CollectUrdfMessages collect;
+    CollectUrdfMessages collect;
     console_bridge::useOutputHandler(&collect);
     try {
       urdf_model = urdf::parseURDF(std::string(urdf_text));
@@ -102,75 +99,89 @@ inline RobotModel parse_urdf(std::string_view urdf_text, const std::string& sour
     console_bridge::restorePreviousOutputHandler();
     messages = collect.messages;
   }
-  if (!urdf_model)
-    throw Error(source + " is not a valid URDF: " + (messages.empty() ? std::string("parse failed") : messages));
+  if (!urdf_model) throw Error(source + " is not a valid URDF: " + (messages.empty() ? std::string("parse failed") : messages));
+  return urdf_model;
+}
 
+inline Link to_link(const std::string& name, const urdf::Link& l, const std::string& source) {
+  Link link;
+  link.name = name;
+  const std::string where = "link '" + name + "' in " + source;
+  if (l.inertial) {
+    Inertial in;
+    in.mass = l.inertial->mass;
+    in.link_T_com = to_isometry(l.inertial->origin);
+    const auto& i = *l.inertial;
+    in.inertia << i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz;
+    if (!std::isfinite(in.mass) || in.mass < 0 || !in.inertia.allFinite() || !in.link_T_com.matrix().allFinite())
+      throw Error(where + " has an inertial block with a negative or non-finite number");
+    link.inertial = in;
+  }
+  for (const auto& c : l.collision_array)
+    if (c) link.collisions.push_back(to_shape(c->origin, c->geometry, "a collision of " + where));
+  for (const auto& v : l.visual_array)
+    if (v) link.visuals.push_back(to_shape(v->origin, v->geometry, "a visual of " + where));
+  return link;
+}
+
+inline Joint to_joint(const std::string& name, const urdf::Joint& uj, const std::unordered_map<std::string, int>& link_index,
+                      const std::string& source) {
+  Joint j;
+  j.name = name;
+  const std::string where = "joint '" + name + "' in " + source;
+  switch (uj.type) {
+    case urdf::Joint::FIXED: j.type = JointType::fixed; break;
+    case urdf::Joint::REVOLUTE: j.type = JointType::revolute; break;
+    case urdf::Joint::CONTINUOUS: j.type = JointType::continuous; break;
+    case urdf::Joint::PRISMATIC: j.type = JointType::prismatic; break;
+    case urdf::Joint::FLOATING:
+    case urdf::Joint::PLANAR:
+    case urdf::Joint::UNKNOWN:
+      throw Error(where + " has a type tooluse does not support (only fixed, revolute, continuous, prismatic)");
+  }
+  const auto parent = link_index.find(uj.parent_link_name);
+  const auto child = link_index.find(uj.child_link_name);
+  if (parent == link_index.end()) throw Error(where + " has parent link '" + uj.parent_link_name + "', which does not exist");
+  if (child == link_index.end()) throw Error(where + " has child link '" + uj.child_link_name + "', which does not exist");
+  j.parent_link = parent->second;
+  j.child_link = child->second;
+  j.parent_T_joint = to_isometry(uj.parent_to_joint_origin_transform);
+  j.axis = {uj.axis.x, uj.axis.y, uj.axis.z};
+  if (uj.limits) {
+    j.limits.lower = uj.limits->lower;
+    j.limits.upper = uj.limits->upper;
+    j.limits.velocity = uj.limits->velocity;
+    j.limits.effort = uj.limits->effort;
+  } else if (j.type == JointType::revolute || j.type == JointType::prismatic) {
+    throw Error(where + " is " + to_string(j.type) + " but has no <limit>");
+  }
+  if (uj.safety) {
+    j.limits.soft_lower = uj.safety->soft_lower_limit;
+    j.limits.soft_upper = uj.safety->soft_upper_limit;
+    // urdfdom fills both with 0 when a safety controller gives only k_velocity
+    if (j.limits.soft_lower == 0.0 && j.limits.soft_upper == 0.0) {
+      j.limits.soft_lower = -std::numeric_limits<double>::infinity();
+      j.limits.soft_upper = std::numeric_limits<double>::infinity();
+    }
+  }
+  if (uj.mimic) j.mimic = Mimic{uj.mimic->joint_name, uj.mimic->multiplier, uj.mimic->offset};
+  return j;
+}
+
+}  // namespace detail
+
+/// Parses URDF text. Throws tooluse::Error with urdfdom's own diagnosis (missing links, two roots,
+/// unparsable numbers, unknown joint types) or the model's checks (see RobotModel::build).
+inline RobotModel parse_urdf(std::string_view urdf_text, const std::string& source = "URDF text") {
+  const urdf::ModelInterfaceSharedPtr urdf_model = detail::parse_with_urdfdom(urdf_text, source);
   std::vector<Link> links;
   std::unordered_map<std::string, int> link_index;
   for (const auto& [name, l] : urdf_model->links_) {
-    Link link;
-    link.name = name;
-    const std::string where = "link '" + name + "' in " + source;
-    if (l->inertial) {
-      Inertial in;
-      in.mass = l->inertial->mass;
-      in.link_T_com = detail::to_isometry(l->inertial->origin);
-      const auto& i = *l->inertial;
-      in.inertia << i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz;
-      if (!std::isfinite(in.mass) || in.mass < 0 || !in.inertia.allFinite() || !in.link_T_com.matrix().allFinite())
-        throw Error(where + " has an inertial block with a negative or non-finite number");
-      link.inertial = in;
-    }
-    for (const auto& c : l->collision_array)
-      if (c) link.collisions.push_back(detail::to_shape(c->origin, c->geometry, "a collision of " + where));
-    for (const auto& v : l->visual_array)
-      if (v) link.visuals.push_back(detail::to_shape(v->origin, v->geometry, "a visual of " + where));
     link_index.emplace(name, static_cast<int>(links.size()));
-    links.push_back(std::move(link));
+    links.push_back(detail::to_link(name, *l, source));
   }
   std::vector<Joint> joints;
-  for (const auto& [name, uj] : urdf_model->joints_) {
-    Joint j;
-    j.name = name;
-    const std::string where = "joint '" + name + "' in " + source;
-    switch (uj->type) {
-      case urdf::Joint::FIXED: j.type = JointType::fixed; break;
-      case urdf::Joint::REVOLUTE: j.type = JointType::revolute; break;
-      case urdf::Joint::CONTINUOUS: j.type = JointType::continuous; break;
-      case urdf::Joint::PRISMATIC: j.type = JointType::prismatic; break;
-      case urdf::Joint::FLOATING:
-      case urdf::Joint::PLANAR:
-      case urdf::Joint::UNKNOWN:
-        throw Error(where + " has a type tooluse does not support (only fixed, revolute, continuous, prismatic)");
-    }
-    const auto parent = link_index.find(uj->parent_link_name);
-    const auto child = link_index.find(uj->child_link_name);
-    if (parent == link_index.end()) throw Error(where + " has parent link '" + uj->parent_link_name + "', which does not exist");
-    if (child == link_index.end()) throw Error(where + " has child link '" + uj->child_link_name + "', which does not exist");
-    j.parent_link = parent->second;
-    j.child_link = child->second;
-    j.parent_T_joint = detail::to_isometry(uj->parent_to_joint_origin_transform);
-    j.axis = {uj->axis.x, uj->axis.y, uj->axis.z};
-    if (uj->limits) {
-      j.limits.lower = uj->limits->lower;
-      j.limits.upper = uj->limits->upper;
-      j.limits.velocity = uj->limits->velocity;
-      j.limits.effort = uj->limits->effort;
-    } else if (j.type == JointType::revolute || j.type == JointType::prismatic) {
-      throw Error(where + " is " + to_string(j.type) + " but has no <limit>");
-    }
-    if (uj->safety) {
-      j.limits.soft_lower = uj->safety->soft_lower_limit;
-      j.limits.soft_upper = uj->safety->soft_upper_limit;
-      // urdfdom fills both with 0 when a safety controller gives only k_velocity
-      if (j.limits.soft_lower == 0.0 && j.limits.soft_upper == 0.0) {
-        j.limits.soft_lower = -std::numeric_limits<double>::infinity();
-        j.limits.soft_upper = std::numeric_limits<double>::infinity();
-      }
-    }
-    if (uj->mimic) j.mimic = Mimic{uj->mimic->joint_name, uj->mimic->multiplier, uj->mimic->offset};
-    joints.push_back(std::move(j));
-  }
+  for (const auto& [name, uj] : urdf_model->joints_) joints.push_back(detail::to_joint(name, *uj, link_index, source));
   try {
     return RobotModel::build(urdf_model->getName(), std::move(links), std::move(joints));
   } catch (const Error& e) {

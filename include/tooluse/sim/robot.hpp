@@ -327,7 +327,13 @@ class Robot {
     mb->setLinearDamping(0.0);
     mb->setAngularDamping(0.0);
     mb_ = world_->own(std::move(mb));
+    add_colliders();
+    add_motors();
+    sync_colliders();
+  }
 
+  /// Each body's collision shapes as one compound; a fixed base is static and meets nothing static.
+  void add_colliders() {
     for (Body& b : bodies_) {
       auto compound = std::make_unique<btCompoundShape>();
       for (const Member& m : b.members)
@@ -351,7 +357,12 @@ class Robot {
       b.collider = c;
       colliders_.push_back(c);
     }
+  }
 
+  /// A motor and the position limits for each driven joint; a mimic joint follows its master
+  /// through a gear constraint.
+  void add_motors() {
+    const auto& joints = model_->joints();
     const double dt = world_->dt();
     for (std::size_t i = 1; i < bodies_.size(); ++i) {
       const Body& b = bodies_[i];
@@ -380,8 +391,8 @@ class Robot {
       active_.push_back(a);
       active_names_.push_back(j.name);
     }
-    sync_colliders();
   }
+
 
   void sync_colliders() {
     btAlignedObjectArray<btQuaternion> world_to_local;
