@@ -70,7 +70,7 @@ target_link_libraries(tooluse_episode INTERFACE tooluse_skills tooluse_sim toolu
 # The compiled mode (core/compiled.hpp): the heaviest entry points built once, for programs that
 # would otherwise compile them in every translation unit. Its users get TOOLUSE_COMPILED.
 if(TOOLUSE_BUILD_COMPILED)
-  add_library(tooluse_compiled STATIC src/perception.cpp src/episode.cpp src/episode_scrape.cpp src/episode_scoop.cpp src/episode_cut.cpp)
+  add_library(tooluse_compiled STATIC src/fit.cpp src/perception.cpp src/episode.cpp src/episode_scrape.cpp src/episode_scoop.cpp src/episode_cut.cpp)
   target_link_libraries(tooluse_compiled PUBLIC tooluse_episode)
   target_compile_definitions(tooluse_compiled PUBLIC TOOLUSE_COMPILED)
   set_target_properties(tooluse_compiled PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME compiled)
@@ -104,6 +104,8 @@ check_linker_flag(CXX -fuse-ld=lld TOOLUSE_HAVE_LLD)
 if(TOOLUSE_HAVE_LLD)
   target_link_options(tooluse_build_flags INTERFACE -fuse-ld=lld)
 endif()
+# Only the shared libraries a binary calls are loaded: a test of the fit does not start PCL.
+target_link_options(tooluse_build_flags INTERFACE LINKER:--as-needed)
 target_compile_definitions(tooluse_build_flags INTERFACE
   TOOLUSE_ASSETS_DIR="${TOOLUSE_ASSETS_DIR}" TOOLUSE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(TARGET tooluse_compiled)  # the flags, not a link to tooluse_build_flags: that is not exported

@@ -1,5 +1,5 @@
 add_executable(01_fit_superquadric 01_fit_superquadric.cpp)
-target_link_libraries(01_fit_superquadric PRIVATE tooluse::fit tooluse_build_flags)
+target_link_libraries(01_fit_superquadric PRIVATE ${TOOLUSE_PIPELINE_LIB} tooluse_build_flags)
 add_executable(02_reach_with_the_controller 02_reach_with_the_controller.cpp)
 target_link_libraries(02_reach_with_the_controller PRIVATE tooluse::kinematics tooluse_build_flags)
 add_executable(03_tool_features 03_tool_features.cpp)

@@ -11,6 +11,10 @@
 #include "tooluse/kinematics/urdf.hpp"
 #include "tooluse/perception/pipeline.hpp"
 #include "tooluse/robots/pr2.hpp"
+#include "tooluse/skills/cut.hpp"
+#include "tooluse/skills/scoop.hpp"
+#include "tooluse/skills/scrape.hpp"
+#include "tooluse/skills/skill.hpp"
 #undef CHECK
 #include <catch2/catch.hpp>
 #include <optional>

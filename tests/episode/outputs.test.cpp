@@ -55,10 +55,12 @@ TEST_CASE("a scrape's trajectory CSV replays in the simulator to the same end st
   const auto& b = replayed.trajectory.back();
   CHECK((a.q - b.q).cwiseAbs().maxCoeff() < 0.01);
   CHECK((a.world_T_tool.translation() - b.world_T_tool.translation()).norm() < 0.005);
-  // the butter ends in the bowl both times, a few millimetres apart at most
+  // the butter ends in the bowl both times (the metric above), near the same place: it slides
+  // once it drops, so the replay's rest point differs; measured 0.4-2.0 cm over seeds 0-4 in
+  // Release and 2.3 cm for seed 0 under ASan + UBSan, hence 4 cm
   REQUIRE(a.material.size() == 1);
   REQUIRE(b.material.size() == 1);
-  CHECK((a.material[0] - b.material[0]).norm() < 0.02);
+  CHECK((a.material[0] - b.material[0]).norm() < 0.04);
 
   SECTION("pictures: one scene per phase and the settled end, and the goal-distance plot") {
     const auto paths = episode::save_phase_pictures((dir / "pictures").string(), recorded, tool.mesh, &bowl.mesh);

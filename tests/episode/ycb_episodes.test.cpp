@@ -6,6 +6,7 @@
 
 #include "tooluse/geometry/mesh_io.hpp"
 #include "tooluse/episode/episode.hpp"
+#include "tooluse/skills/parameters.hpp"
 #undef CHECK
 #include <catch2/catch.hpp>
 

@@ -3,7 +3,7 @@
 #include <ceres/jet.h>
 
 #include "tooluse/core/random.hpp"
-#include "tooluse/superquadric/fit.hpp"  // the Jet residual adaptor
+#include "tooluse/superquadric/fit-inl.hpp"  // the Jet residual adaptor
 
 #undef CHECK  // glog's, defined through Ceres; these tests use Catch's
 #include <catch2/catch.hpp>

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "tooluse/control/controller.hpp"
+#include "tooluse/control/stop_conditions.hpp"
 
 namespace tooluse::control {
 
@@ -50,17 +51,6 @@ inline const char* to_string(PhaseEnd e) {
 inline bool reached_goal(PhaseEnd e) {
   return e == PhaseEnd::measured_still || e == PhaseEnd::commanded_still || e == PhaseEnd::contact || e == PhaseEnd::blocked;
 }
-
-struct StopConditions {
-  double twist_threshold = 0.002;   ///< per twist component (m/s, rad/s)
-  double activation_distance = 0.15;
-  bool on_contact = false;
-  int window = 10;                  ///< samples, at most TwistWindow::capacity
-  double stall_seconds = 2.0;
-  double timeout_seconds = 60.0;
-  double blocked_seconds = 0;       ///< > 0: end, reached, after this long no closer near the goal
-  double blocked_progress = 0.002;  ///< m closer that counts as progress
-};
 
 /// The last `size` twists, without allocation.
 class TwistWindow {

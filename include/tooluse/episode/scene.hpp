@@ -12,9 +12,7 @@
 #include "tooluse/perception/types.hpp"
 #include "tooluse/sim/material_options.hpp"
 #include "tooluse/sim/recording.hpp"
-#include "tooluse/skills/cut.hpp"
-#include "tooluse/skills/scoop.hpp"
-#include "tooluse/skills/scrape.hpp"
+#include "tooluse/skills/parameters.hpp"
 
 namespace tooluse::episode {
 

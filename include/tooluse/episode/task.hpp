@@ -34,6 +34,7 @@
 #include "tooluse/perception/pipeline.hpp"
 #include "tooluse/sim/materials.hpp"
 #include "tooluse/sim/robot.hpp"
+#include "tooluse/skills/skill.hpp"
 
 namespace tooluse::episode {
 

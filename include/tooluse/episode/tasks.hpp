@@ -9,6 +9,10 @@
 #include "tooluse/geometry/collision_shapes.hpp"
 #include "tooluse/geometry/pool.hpp"
 #include "tooluse/perception/block.hpp"
+#include "tooluse/perception/container_queries.hpp"
+#include "tooluse/skills/cut.hpp"
+#include "tooluse/skills/scoop.hpp"
+#include "tooluse/skills/scrape.hpp"
 
 namespace tooluse::episode {
 

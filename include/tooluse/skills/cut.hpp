@@ -12,22 +12,6 @@
 
 namespace tooluse::skills {
 
-struct CutParameters {
-  double above_height = 0.30;
-  double press = 0.01;        ///< m below the table top the cut aims at: the table stops the blade
-  double pull_length = 0.30;  ///< m back along the blade
-  double overhang = 0.01;     ///< m the full-depth edge reaches beyond the material's far end
-  /// How far towards the tip, as a fraction of the blade point's distance to it, the edge keeps
-  /// its full depth (a chef's knife's edge curves up over its last half).
-  double full_edge_fraction = 0.5;
-  /// m kept between the material's top and the blade's back end when a shallow blade is pitched
-  double handle_clearance = 0.015;
-  GoalTolerances tolerances{.position = 0.005};
-  control::StopConditions above{.twist_threshold = 0.02, .activation_distance = 0.15, .timeout_seconds = 30.0};
-  control::StopConditions cut{.twist_threshold = 0.002, .activation_distance = 0.15, .on_contact = true, .timeout_seconds = 20.0};
-  control::StopConditions pull{.twist_threshold = 0.02, .activation_distance = 0.15, .timeout_seconds = 20.0};
-};
-
 struct CutScene {
   Vector3d target = Vector3d::Zero();  ///< the material's centre on the table top, chain root frame
   double length = 0;                   ///< the material's extent along the cut

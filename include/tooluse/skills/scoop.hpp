@@ -21,34 +21,6 @@
 
 namespace tooluse::skills {
 
-struct ScoopParameters {
-  double above_height = 0.20;
-  double insert_depth = 0.20;      ///< m below the rim at most; the measured bottom decides first
-  double bottom_clearance = 0.012; ///< m kept between the tip and the measured bottom
-  double sweep = 0.05;             ///< m towards the far side while turning
-  Vector3d lift{0.04, 0.0, 0.20};  ///< from the rim centre: along the far direction, sideways, up
-  double insert_pitch = 55.0 * std::numbers::pi / 180;  ///< tip below horizontal going in
-  double scoop_pitch = -20.0 * std::numbers::pi / 180;  ///< tip below horizontal when turned: the handle clears the rim
-  double lift_pitch = -20.0 * std::numbers::pi / 180;   ///< tip below horizontal while lifting out
-  /// m of insertion below which scooping is refused: the ladle lifted 11 grains from bowl_small
-  /// with 1.35 cm (refused at the earlier 2 cm) and 1 from frying_pan with 1.15 cm
-  double min_depth = 0.0125;
-  double immersion = 0.03;         ///< m the bowl's centre goes below the contents' surface, when it is seen
-  double wall_clearance = 0.005;   ///< m kept between the head's ends and the rim
-  double min_sweep = 0.025;        ///< m of sweep a narrow container must leave (the bundled spoon in the bundled mug, 1.9 cm: none lifted)
-  GoalTolerances tolerances{.position = 0.005};
-  control::StopConditions above{.twist_threshold = 0.02, .activation_distance = 0.15, .on_contact = true, .timeout_seconds = 30.0};
-  // the published 0.03 ends a unit-gain approach 3 cm short, above a shallow material
-  control::StopConditions insert{.twist_threshold = 0.005, .activation_distance = 0.20, .timeout_seconds = 20.0};
-  // the turn ends where the material stops it, anywhere along the sweep: the published 1 cm
-  // activation (and 3 cm after it) timed out the bundled spoon held 4-6 cm short by the grains
-  // in the bowls, its bowl already under them; ending there, it lifts 6
-  // in a narrow mug the grains and the wall jostle the bowl so that neither window stays still: a
-  // turn no 2 mm closer for 3 s ends there too (the YCB mug timed out 1.8 cm from its goal)
-  control::StopConditions scoop{.twist_threshold = 0.01, .activation_distance = 0.08, .timeout_seconds = 20.0, .blocked_seconds = 3.0};
-  control::StopConditions lift_stop{.twist_threshold = 0.02, .activation_distance = 0.15, .timeout_seconds = 20.0};
-};
-
 struct ScoopScene {
   perception::Rim rim;                 ///< chain root frame
   double depth = 0;                    ///< measured from the rim to the inner bottom

@@ -14,19 +14,6 @@
 
 namespace tooluse::skills {
 
-struct ScrapeParameters {
-  double above_height = 0.20;  ///< m above the edge point
-  double drag_length = 0.30;   ///< m along the tool's axis, back over the rim, at most
-  /// m the drag carries the tool's action centre (where the material sits) past the rim: a
-  /// longer drag only pulls the tool's tip over the rim, where a spoon's curved bowl catches
-  double drag_beyond = 0.06;
-  double tilt = 15.0 * std::numbers::pi / 180;  ///< tip below heel, so the face meets the rim first
-  /// Used instead of `tilt` when the tilted head would not fit the aperture (see scrape_tilt).
-  double flat_tilt = 0.0;
-  GoalTolerances tolerances{.position = 0.007};
-  control::StopConditions stop{.twist_threshold = 0.002, .activation_distance = 0.15, .timeout_seconds = 30.0};
-};
-
 /// The scene in the chain's root frame: the rim the tool scrapes on.
 struct ScrapeScene {
   perception::Rim rim;      ///< centre, opening axis and shape, chain root frame

@@ -14,6 +14,7 @@
 #include "tooluse/expr.hpp"
 #include "tooluse/geometry/frames.hpp"
 #include "tooluse/perception/types.hpp"
+#include "tooluse/skills/parameters.hpp"
 
 namespace tooluse::skills {
 
@@ -51,14 +52,6 @@ inline Vector3d horizontal(const Vector3d& v, const Vector3d& fallback = Vector3
   return h.norm() > 1e-9 ? Vector3d(h.normalized()) : fallback;
 }
 
-struct GoalTolerances {
-  double position = 0.005;   ///< m, the dead band around a position goal
-  double position_weight = 10.0;
-  double rotation_weight = 1.0;
-  double rotation_gain = 3.0;
-  double rotation_step = 0.1;  ///< rad, the cap on the rotation error the gain acts on
-};
-
 /// The goals a phase drives: a point of the tool to `target`, the task frame to `goal_R`.
 struct PhaseGoals {
   expr::Parameters::VectorSlot target;
@@ -87,13 +80,6 @@ auto goal_phase(const kinematics::Chain& chain, expr::Parameters& parameters, co
   return control::Phase<N, decltype(controller), decltype(distance)>(name, std::move(controller), distance,
                                                                     ex::world_T_link(chain, link, link_T_frame), stop);
 }
-
-/// One goal of a skill, resolved: what the tool point should reach and how the tool is turned.
-struct Goal {
-  std::string phase;
-  Vector3d target = Vector3d::Zero();   ///< chain root frame
-  Matrix3d goal_R = Matrix3d::Identity();
-};
 
 /// A skill built for a chain: the parameters its phases read (kept at a fixed address, since
 /// the controllers point at them), the resolved goals, and the compiled phase sequence.

@@ -1,6 +1,6 @@
 #pragma once
 // What a superquadric fit takes and gives (FitOptions, FitResult), apart from the fitter: a
-// header that stores or passes fits includes this, not fit.hpp and Ceres.
+// header that stores or passes fits includes this, not the fitter and Ceres.
 #include <cstdint>
 
 #include "tooluse/superquadric/estimator.hpp"

@@ -1,0 +1,88 @@
+#pragma once
+// What the skills take and give, apart from how they run: the parameters of scrape, scoop and cut
+// and a resolved goal. Code that stores, sets or records them (the episode's options, the
+// settings registry, the JSON record) includes this, not the skills and their controllers.
+#include <Eigen/Core>
+#include <numbers>
+#include <string>
+
+#include "tooluse/control/stop_conditions.hpp"
+
+namespace tooluse::skills {
+
+using Eigen::Matrix3d;
+using Eigen::Vector3d;
+
+struct GoalTolerances {
+  double position = 0.005;   ///< m, the dead band around a position goal
+  double position_weight = 10.0;
+  double rotation_weight = 1.0;
+  double rotation_gain = 3.0;
+  double rotation_step = 0.1;  ///< rad, the cap on the rotation error the gain acts on
+};
+
+/// One goal of a skill, resolved: what the tool point should reach and how the tool is turned.
+struct Goal {
+  std::string phase;
+  Vector3d target = Vector3d::Zero();   ///< chain root frame
+  Matrix3d goal_R = Matrix3d::Identity();
+};
+
+struct ScrapeParameters {
+  double above_height = 0.20;  ///< m above the edge point
+  double drag_length = 0.30;   ///< m along the tool's axis, back over the rim, at most
+  /// m the drag carries the tool's action centre (where the material sits) past the rim: a
+  /// longer drag only pulls the tool's tip over the rim, where a spoon's curved bowl catches
+  double drag_beyond = 0.06;
+  double tilt = 15.0 * std::numbers::pi / 180;  ///< tip below heel, so the face meets the rim first
+  /// Used instead of `tilt` when the tilted head would not fit the aperture (see scrape_tilt).
+  double flat_tilt = 0.0;
+  GoalTolerances tolerances{.position = 0.007};
+  control::StopConditions stop{.twist_threshold = 0.002, .activation_distance = 0.15, .timeout_seconds = 30.0};
+};
+
+struct ScoopParameters {
+  double above_height = 0.20;
+  double insert_depth = 0.20;      ///< m below the rim at most; the measured bottom decides first
+  double bottom_clearance = 0.012; ///< m kept between the tip and the measured bottom
+  double sweep = 0.05;             ///< m towards the far side while turning
+  Vector3d lift{0.04, 0.0, 0.20};  ///< from the rim centre: along the far direction, sideways, up
+  double insert_pitch = 55.0 * std::numbers::pi / 180;  ///< tip below horizontal going in
+  double scoop_pitch = -20.0 * std::numbers::pi / 180;  ///< tip below horizontal when turned: the handle clears the rim
+  double lift_pitch = -20.0 * std::numbers::pi / 180;   ///< tip below horizontal while lifting out
+  /// m of insertion below which scooping is refused: the ladle lifted 11 grains from bowl_small
+  /// with 1.35 cm (refused at the earlier 2 cm) and 1 from frying_pan with 1.15 cm
+  double min_depth = 0.0125;
+  double immersion = 0.03;         ///< m the bowl's centre goes below the contents' surface, when it is seen
+  double wall_clearance = 0.005;   ///< m kept between the head's ends and the rim
+  double min_sweep = 0.025;        ///< m of sweep a narrow container must leave (the bundled spoon in the bundled mug, 1.9 cm: none lifted)
+  GoalTolerances tolerances{.position = 0.005};
+  control::StopConditions above{.twist_threshold = 0.02, .activation_distance = 0.15, .on_contact = true, .timeout_seconds = 30.0};
+  // the published 0.03 ends a unit-gain approach 3 cm short, above a shallow material
+  control::StopConditions insert{.twist_threshold = 0.005, .activation_distance = 0.20, .timeout_seconds = 20.0};
+  // the turn ends where the material stops it, anywhere along the sweep: the published 1 cm
+  // activation (and 3 cm after it) timed out the bundled spoon held 4-6 cm short by the grains
+  // in the bowls, its bowl already under them; ending there, it lifts 6
+  // in a narrow mug the grains and the wall jostle the bowl so that neither window stays still: a
+  // turn no 2 mm closer for 3 s ends there too (the YCB mug timed out 1.8 cm from its goal)
+  control::StopConditions scoop{.twist_threshold = 0.01, .activation_distance = 0.08, .timeout_seconds = 20.0, .blocked_seconds = 3.0};
+  control::StopConditions lift_stop{.twist_threshold = 0.02, .activation_distance = 0.15, .timeout_seconds = 20.0};
+};
+
+struct CutParameters {
+  double above_height = 0.30;
+  double press = 0.01;        ///< m below the table top the cut aims at: the table stops the blade
+  double pull_length = 0.30;  ///< m back along the blade
+  double overhang = 0.01;     ///< m the full-depth edge reaches beyond the material's far end
+  /// How far towards the tip, as a fraction of the blade point's distance to it, the edge keeps
+  /// its full depth (a chef's knife's edge curves up over its last half).
+  double full_edge_fraction = 0.5;
+  /// m kept between the material's top and the blade's back end when a shallow blade is pitched
+  double handle_clearance = 0.015;
+  GoalTolerances tolerances{.position = 0.005};
+  control::StopConditions above{.twist_threshold = 0.02, .activation_distance = 0.15, .timeout_seconds = 30.0};
+  control::StopConditions cut{.twist_threshold = 0.002, .activation_distance = 0.15, .on_contact = true, .timeout_seconds = 20.0};
+  control::StopConditions pull{.twist_threshold = 0.02, .activation_distance = 0.15, .timeout_seconds = 20.0};
+};
+
+}  // namespace tooluse::skills

@@ -1,0 +1,2 @@
+// tooluse::compiled: the superquadric fit (fit), compiled once.
+#include "tooluse/superquadric/fit-inl.hpp"
