@@ -1,6 +1,8 @@
 // Container perception against the procedural kitchen's ground truth: opening axis, rim centre
 // and radius, edge points and depth, on complete clouds, single-view scans, moved and upside-down
 // clouds; refusal of clouds that hold nothing.
+#include "tooluse/perception/container.hpp"
+#include "tooluse/perception/container_queries.hpp"
 #include "tooluse/perception/pipeline.hpp"
 
 #undef CHECK  // glog's, defined through Ceres; these tests use Catch's

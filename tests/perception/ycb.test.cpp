@@ -1,6 +1,7 @@
 // Perception on the YCB scans (../shared/assets): features are computed and agree with values
 // measured by hand from the meshes (vertex extremes, the rim band's circle, the inner bottom's
 // height). Registered only when the assets folder exists.
+#include "tooluse/perception/container_queries.hpp"
 #include "tooluse/perception/pipeline.hpp"
 
 #undef CHECK  // glog's, defined through Ceres; these tests use Catch's
