@@ -26,6 +26,7 @@
 #include "tooluse/geometry/scanner.hpp"
 #include "tooluse/geometry/mesh_io.hpp"
 #include "commands.hpp"
+#include "tooluse_build_commit.hpp"
 #include "tooluse/episode/scan.hpp"
 #include "tooluse/io/features_json.hpp"
 #include "tooluse/io/features_picture.hpp"
@@ -165,6 +166,7 @@ int run_container_features(const std::string& source, const std::vector<double>&
 int main(int argc, char** argv) {
   CLI::App app{"tooluse: superquadric fitting and tool-use skills for unseen tools"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("tooluse ") + TOOLUSE_VERSION + " (" + TOOLUSE_BUILD_COMMIT + ")");
 
   auto* fit = app.add_subcommand("fit", "fit a superquadric to a point cloud (PLY, PCD or XYZ text, metres)");
   std::string cloud_path, model = "superellipsoid", surface;

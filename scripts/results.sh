@@ -35,13 +35,14 @@ sweep_arguments() {  # NAME → the trials arguments
 mkdir -p "$dir"
 if [ "${1:-}" = "--run" ]; then
   shift
+  built_from="$("$cli" --version | sed -n 's/.*(\(.*\))$/\1/p')"  # the commit the CLI was built from
   for name in "$@"; do
     args="$(sweep_arguments "$name")"
     rm -f "$dir/$name".shard-*.jsonl
     # shellcheck disable=SC2086
     parallel --will-cite -j2 "$cli" trials $args --seeds "$seeds" --shard {}/2 --out "$dir/$name.shard-{}.jsonl" ::: 0 1
     cat "$dir/$name".shard-*.jsonl > "$dir/$name.jsonl" && rm -f "$dir/$name".shard-*.jsonl
-    { echo "trials $args --seeds $seeds" | sed "s#$root/##g; s#$A#ASSETS#g"; git -C "$root" rev-parse --short HEAD; date -u +%F; } > "$dir/$name.run"
+    { echo "trials $args --seeds $seeds" | sed "s#$root/##g; s#$A#ASSETS#g"; echo "$built_from"; date -u +%F; } > "$dir/$name.run"
   done
 fi
 
