@@ -2,6 +2,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -145,10 +146,18 @@ int run_episode_command(const RunArguments& a) {
   auto [options, settings] = episode_options(a.settings);
   options.seed = a.seed;
   if (!a.replay.empty()) options.replay = tooluse::episode::read_trajectory_csv(a.replay);
+  const auto wall_start = std::chrono::steady_clock::now();
+  if (isatty(fileno(stderr)))  // a long trial says where it is
+    options.on_progress = [&](const std::string& phase, double sim_seconds) {
+      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+      std::fprintf(stderr, "\r  %-12.12s %6.1f s simulated, %6.1f s wall", phase.c_str(), sim_seconds, wall);
+      std::fflush(stderr);
+    };
   std::optional<ep::EpisodeObject> c;
   if (task != tooluse::Task::cut) c = episode_object(container, false, a.container_cloud);
   const ep::EpisodeObject t = episode_object(tool, true, a.tool_cloud);
   const ep::EpisodeResult r = ep::run_episode(task, t, c, options);
+  if (options.on_progress) std::fprintf(stderr, "\r%60s\r", "");
   nlohmann::json j = r;
   if (!settings.empty()) j["settings"] = settings;
   std::vector<std::string> pictures;
@@ -173,7 +182,8 @@ int run_episode_command(const RunArguments& a) {
     for (const auto& p : r.phases)
       std::printf("  phase %-13s %6.2f s to %6.2f s  %s (goal %.1f mm away)\n", p.name.c_str(), p.start_time, p.end_time, p.reason.c_str(),
                   1e3 * p.final_distance);
-    std::printf("  %.1f s simulated in %.1f s (perception %.0f ms)\n", r.sim_time_s, r.wall_time_s, r.perception_ms);
+    std::printf("  %.1f s simulated in %.1f s (perception %.0f ms, rehearsal %.0f ms, physics %.0f ms)\n", r.sim_time_s, r.wall_time_s,
+                r.perception_ms, r.rehearsal_ms, r.physics_ms);
     if (!a.out_dir.empty()) std::printf("  wrote %s/result.json and %s/trajectory.csv\n", a.out_dir.c_str(), a.out_dir.c_str());
     for (const auto& p : pictures) std::printf("  picture %s\n", p.c_str());
   }

@@ -23,4 +23,4 @@ add_executable(bench_perception perception.bench.cpp)
 target_link_libraries(bench_perception PRIVATE ${TOOLUSE_PIPELINE_LIB} tooluse::mesh benchmark::benchmark tooluse_build_flags)
 
 add_executable(bench_episode episode.bench.cpp)
-target_link_libraries(bench_episode PRIVATE ${TOOLUSE_PIPELINE_LIB} benchmark::benchmark tooluse_build_flags)
+target_link_libraries(bench_episode PRIVATE ${TOOLUSE_PIPELINE_LIB} tooluse::mesh benchmark::benchmark tooluse_build_flags)

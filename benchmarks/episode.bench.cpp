@@ -1,23 +1,23 @@
-// Whole episodes on the bundled scenes, as `tooluse run --task T` runs them: perception of the
-// scanned tool and container, the grasp, the skill under the constraint controller at 100 Hz and
-// the Bullet simulation at 500 Hz with its material, then the verdict. Reported per episode:
-// the wall time (the benchmark's time), the simulated seconds, the real-time factor, the time
-// perception took and whether the episode succeeded (a benchmark of a failing episode would time
-// the wrong thing, so a failure is reported as an error).
+// Whole episodes, as `tooluse run` runs them: perception of the scanned tool and container, the
+// grasp, the kinematic rehearsal, the skill under the constraint controller at 100 Hz and the
+// Bullet simulation at 500 Hz with its material, then the verdict. The bundled scene of every
+// task and, when the assets folder exists, one YCB scene per task. Reported per episode: the
+// wall time (the benchmark's time), the simulated seconds, the real-time factor, and the wall
+// time of perception, of the rehearsal and of Bullet's steps. A failing episode is reported as
+// an error: a benchmark of it would time the wrong thing.
 #include <benchmark/benchmark.h>
 
+#include <filesystem>
+
 #include "tooluse/episode/episode.hpp"
+#include "tooluse/geometry/mesh_io.hpp"
 
 namespace {
 namespace ep = tooluse::episode;
 using tooluse::Task;
 
-void run_default_scene(benchmark::State& state, Task task) {
-  const ep::DefaultScene scene = ep::default_scene(task);
-  const ep::EpisodeObject tool = ep::kitchen_tool_object(scene.tool);
-  std::optional<ep::EpisodeObject> container;
-  if (task != Task::cut) container = ep::kitchen_container_object(scene.container);
-  double simulated = 0, wall = 0, perception_ms = 0;
+void run_scene(benchmark::State& state, Task task, const ep::EpisodeObject& tool, const std::optional<ep::EpisodeObject>& container) {
+  double simulated = 0, wall = 0, perception_ms = 0, rehearsal_ms = 0, physics_ms = 0;
   int episodes = 0;
   for (auto _ : state) {
     const ep::EpisodeResult r = ep::run_episode(task, tool, container);
@@ -26,21 +26,53 @@ void run_default_scene(benchmark::State& state, Task task) {
       return;
     }
     simulated += r.sim_time_s, wall += r.wall_time_s, perception_ms += r.perception_ms;
+    rehearsal_ms += r.rehearsal_ms, physics_ms += r.physics_ms;
     ++episodes;
   }
   state.counters["sim_s"] = simulated / episodes;
   state.counters["real_time_factor"] = simulated / wall;
   state.counters["perception_ms"] = perception_ms / episodes;
+  state.counters["rehearsal_ms"] = rehearsal_ms / episodes;
+  state.counters["physics_ms"] = physics_ms / episodes;
 }
 
-void BM_Episode_Scrape(benchmark::State& state) { run_default_scene(state, Task::scrape); }
-void BM_Episode_Scoop(benchmark::State& state) { run_default_scene(state, Task::scoop); }
-void BM_Episode_Cut(benchmark::State& state) { run_default_scene(state, Task::cut); }
+void run_default_scene(benchmark::State& state, Task task) {
+  const ep::DefaultScene scene = ep::default_scene(task);
+  std::optional<ep::EpisodeObject> container;
+  if (task != Task::cut) container = ep::kitchen_container_object(scene.container);
+  run_scene(state, task, ep::kitchen_tool_object(scene.tool), container);
+}
+
+ep::EpisodeObject ycb(const std::string& folder) {
+  const auto path = std::filesystem::path(TOOLUSE_ASSETS_DIR) / "objects" / "ycb" / folder / "google_16k" / "textured.obj";
+  return {folder, tooluse::load_mesh(path), std::nullopt};
+}
 
 // Each episode takes seconds: one iteration per repetition, the median of three reported.
-BENCHMARK(BM_Episode_Scrape)->Unit(benchmark::kSecond)->Iterations(1)->Repetitions(3)->ReportAggregatesOnly(true);
-BENCHMARK(BM_Episode_Scoop)->Unit(benchmark::kSecond)->Iterations(1)->Repetitions(3)->ReportAggregatesOnly(true);
-BENCHMARK(BM_Episode_Cut)->Unit(benchmark::kSecond)->Iterations(1)->Repetitions(3)->ReportAggregatesOnly(true);
+template <class Benchmark>
+void episode_settings(Benchmark* b) {
+  b->Unit(benchmark::kSecond)->Iterations(1)->Repetitions(3)->ReportAggregatesOnly(true);
+}
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  episode_settings(benchmark::RegisterBenchmark("BM_Episode_Scrape", run_default_scene, Task::scrape));
+  episode_settings(benchmark::RegisterBenchmark("BM_Episode_Scoop", run_default_scene, Task::scoop));
+  episode_settings(benchmark::RegisterBenchmark("BM_Episode_Cut", run_default_scene, Task::cut));
+  if (std::filesystem::exists(std::filesystem::path(TOOLUSE_ASSETS_DIR) / "objects" / "ycb")) {
+    episode_settings(benchmark::RegisterBenchmark("BM_Episode_YCB_Scrape_Spatula_Bowl", [](benchmark::State& s) {
+      run_scene(s, Task::scrape, ycb("033_spatula"), ycb("024_bowl"));
+    }));
+    episode_settings(benchmark::RegisterBenchmark("BM_Episode_YCB_Scoop_Spoon_Bowl", [](benchmark::State& s) {
+      run_scene(s, Task::scoop, ycb("031_spoon"), ycb("024_bowl"));
+    }));
+    episode_settings(benchmark::RegisterBenchmark("BM_Episode_YCB_Cut_Knife", [](benchmark::State& s) {
+      run_scene(s, Task::cut, ycb("032_knife"), std::nullopt);
+    }));
+  }
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

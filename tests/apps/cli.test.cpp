@@ -212,3 +212,21 @@ TEST_CASE("tooluse report counts successes per tool and container", "[cli][skill
   png.read(sig, 4);
   CHECK(std::string(sig + 1, 3) == "PNG");
 }
+
+TEST_CASE("tooluse --version names the commit it was built from", "[cli]") {
+  const Run r = run("--version");
+  REQUIRE(r.exit_code == 0);
+  CHECK_THAT(r.out, Catch::StartsWith("tooluse "));
+  // the checkout's HEAD, when the sources are a git checkout and git is there
+  FILE* pipe = popen(("git -C \"" + std::string(TOOLUSE_SOURCE_DIR) + "\" rev-parse --short HEAD 2>/dev/null").c_str(), "r");
+  REQUIRE(pipe != nullptr);
+  std::array<char, 128> head{};
+  const bool got = std::fgets(head.data(), head.size(), pipe) != nullptr;
+  if (pclose(pipe) == 0 && got) {
+    std::string commit(head.data());
+    commit.erase(commit.find_last_not_of("\n") + 1);
+    CHECK_THAT(r.out, Catch::Contains("(" + commit));
+  } else {
+    CHECK_THAT(r.out, Catch::Contains("(unknown)"));
+  }
+}

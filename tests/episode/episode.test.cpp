@@ -75,6 +75,45 @@ TEST_CASE("a typed phase sequence drives the arm through its goals in order", "[
   CHECK(control::reached_goal(sequence.log()[1].end));
 }
 
+TEST_CASE("a goal phase's capped position gain bounds the tool's speed and reaches the goal sooner", "[skills]") {
+  const auto robot = kinematics::parse_urdf(robots::pr2_urdf);
+  const auto chain = kinematics::Chain::build(robot, "base_link", "r_gripper_tool_frame");
+  Eigen::Matrix<double, 8, 1> q0;
+  q0 << 0.2, -0.5, 0.1, -1.4, -1.2, 0.0, -0.6, 0.0;
+  kinematics::ChainData<double, 8> fk(chain);
+  kinematics::forward_kinematics(chain, q0, fk);
+  // a goal that no joint nears its limit on the way to (there the limit's own gain sets the pace)
+  const Eigen::Vector3d start = fk.tip.world_p, goal = start + Eigen::Vector3d(0.10, 0.0, -0.10);
+  const Eigen::Matrix3d R = fk.tip.world_R;
+  // a perfect velocity-controlled arm at 100 Hz: the time to the dead band and the fastest the tool moved
+  auto reach = [&](const skills::GoalTolerances& tol) {
+    expr::Parameters parameters;
+    skills::PhaseGoals g{parameters.vector("goal", goal), parameters.rotation("R", R)};
+    auto phase = skills::goal_phase<8>(chain, parameters, "reach", "r_gripper_tool_frame", Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity(), g, tol, {});
+    control::PhaseInput<8> in;
+    control::PhaseOutput<8> out;
+    in.q = q0;
+    in.q_dot_measured.setZero();
+    double fastest = 0;
+    Eigen::Vector3d p = start;
+    while (phase.update(in, out) == control::PhaseEnd::running && in.time < 30) {
+      in.q_dot_measured = out.command;
+      in.q += 0.01 * out.command;
+      in.time += 0.01;
+      kinematics::forward_kinematics(chain, in.q, fk);
+      fastest = std::max(fastest, (fk.tip.world_p - p).norm() / 0.01);
+      p = fk.tip.world_p;
+    }
+    return std::pair{in.time, fastest};
+  };
+  const auto [t_unit, v_unit] = reach({.position = 0.003});
+  const auto [t_capped, v_capped] = reach({.position = 0.003, .position_gain = 3.0, .position_step = 0.05});
+  INFO("unit gain: " << t_unit << " s, at most " << v_unit << " m/s; gain 3 capped at 5 cm: " << t_capped << " s, at most " << v_capped << " m/s");
+  CHECK(v_capped <= 3.0 * 0.05 * 1.05);  // the cap: gain times step, a few percent for the curved path
+  CHECK(v_capped > 0.5 * 3.0 * 0.05);    // and it is used
+  CHECK(t_capped < 0.7 * t_unit);
+}
+
 TEST_CASE("scraping with the bundled spatula puts the butter into the bowl", "[skills][sim]") {
   const auto r = scrape_default(0);
   INFO(r.reason);
@@ -167,7 +206,8 @@ TEST_CASE("the same seed gives the same episode and the same JSON", "[skills][si
   for (std::size_t i = 0; i < a.trajectory.size(); ++i) REQUIRE(a.trajectory[i] == b.trajectory[i]);
   CHECK(a.goal_distances == b.goal_distances);
   nlohmann::json ja = a, jb = b;
-  for (auto* j : {&ja, &jb}) j->erase("wall_time_s"), j->erase("perception_ms");  // the only wall-clock fields
+  for (auto* j : {&ja, &jb})  // the only wall-clock fields
+    for (const char* wall : {"wall_time_s", "perception_ms", "rehearsal_ms", "physics_ms"}) j->erase(wall);
   CHECK(ja.dump() == jb.dump());
   // the record reads back into the fields it holds, and writes again to the same text
   const auto back = nlohmann::json::parse(nlohmann::json(a).dump()).get<episode::EpisodeResult>();

@@ -62,6 +62,8 @@ inline void to_json(nlohmann::json& j, const EpisodeResult& r) {
   }
   j["wall_time_s"] = r.wall_time_s;
   j["perception_ms"] = r.perception_ms;
+  j["rehearsal_ms"] = r.rehearsal_ms;
+  j["physics_ms"] = r.physics_ms;
   j["warnings"] = r.warnings;
   j["replayed"] = r.replayed;
   if (r.base_advance > 0) j["base_advance_m"] = r.base_advance;
@@ -91,6 +93,8 @@ inline void from_json(const nlohmann::json& j, EpisodeResult& r) {
   r.grains_settled_in = j.value("grains_settled_in", 0);
   r.wall_time_s = j.value("wall_time_s", 0.0);
   r.perception_ms = j.value("perception_ms", 0.0);
+  r.rehearsal_ms = j.value("rehearsal_ms", 0.0);
+  r.physics_ms = j.value("physics_ms", 0.0);
   r.warnings = j.value("warnings", std::vector<std::string>());
   r.replayed = j.value("replayed", false);
   r.base_advance = j.value("base_advance_m", 0.0);

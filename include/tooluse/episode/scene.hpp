@@ -3,6 +3,7 @@
 // result with its phases, snapshots and trajectory.
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -96,6 +97,10 @@ struct EpisodeOptions {
   /// from there (0: it never moves).
   double max_base_advance = 0.15;
   bool rehearse_only = false;  ///< end once the rehearsal has passed (the search for the base's place)
+  /// Called while the skill runs: at every change of phase and once per simulated second, with
+  /// the phase ("settle" after the skill) and the simulated seconds since the skill began. For a
+  /// progress line; it must not throw.
+  std::function<void(const std::string& phase, double sim_seconds)> on_progress;
 };
 
 struct PhaseReport {
@@ -126,6 +131,8 @@ struct EpisodeResult {
   std::vector<PhaseReport> phases;
   std::vector<Goal> goals;          ///< chain root frame
   double sim_time_s = 0, wall_time_s = 0, perception_ms = 0;
+  double rehearsal_ms = 0;  ///< wall time of the kinematic rehearsals before the skill
+  double physics_ms = 0;    ///< wall time of Bullet's steps while the skill ran and settled
   std::vector<std::string> joint_names;
   std::vector<sim::Frame> trajectory;  ///< joints, tool pose, material
   std::vector<double> error_times;     ///< per control tick: time and the phase's goal distance

@@ -60,6 +60,14 @@ template <class TolOf>
 void add_tolerance_settings(std::vector<EpisodeSetting>& out, const std::string& prefix, TolOf tol) {
   out.push_back(setting(prefix + ".position_tolerance", "m", "the dead band around every position goal",
                         [tol](EpisodeOptions& o) -> double& { return tol(o).position; }, 0.0));
+  out.push_back(setting(prefix + ".position_gain", "1/s", "the rate every position error closes at",
+                        [tol](EpisodeOptions& o) -> double& { return tol(o).position_gain; }, 0.01, 100.0));
+  out.push_back(setting(prefix + ".position_step", "m", "the cap on the position error the gain acts on (0: none)",
+                        [tol](EpisodeOptions& o) -> double& { return tol(o).position_step; }, 0.0, 10.0));
+  out.push_back(setting(prefix + ".rotation_gain", "1/s", "the rate every rotation error closes at",
+                        [tol](EpisodeOptions& o) -> double& { return tol(o).rotation_gain; }, 0.01, 100.0));
+  out.push_back(setting(prefix + ".rotation_step", "rad", "the cap on the rotation error the gain acts on",
+                        [tol](EpisodeOptions& o) -> double& { return tol(o).rotation_step; }, 1e-3, 3.2));
 }
 
 }  // namespace detail

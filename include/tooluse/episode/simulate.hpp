@@ -129,9 +129,18 @@ control::RunnerStatus run_skill(T& task, Stage& stage, typename T::Material& mat
     for (const auto& link : stage.robot.arm_links) shot.arm.push_back(robot.world_T_link(link).translation());
     result.snapshots.push_back(std::move(shot));
   };
+  double physics_s = 0;
   auto step = [&] {
     if constexpr (requires { task.step(stage, material); }) task.step(stage, material);
+    const auto t0 = std::chrono::steady_clock::now();
     world.step();
+    physics_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  double next_progress = 0;
+  auto report_progress = [&](const std::string& phase, bool changed) {
+    if (!options.on_progress || !(changed || world.time() - start >= next_progress)) return;
+    options.on_progress(phase, world.time() - start);
+    next_progress = std::floor(world.time() - start) + 1;
   };
   const double period = 1.0 / options.control_rate;
   auto running = [&] {
@@ -147,12 +156,16 @@ control::RunnerStatus run_skill(T& task, Stage& stage, typename T::Material& mat
       const Eigen::VectorXd q_ref = options.replay->at(in.time), q_next = options.replay->at(in.time + period);
       out.command = (q_next - q_ref) / period + options.replay_gain * (q_ref - in.q);
       out.goal_distance = (q_ref - in.q).norm();
+      report_progress("replay", false);
     } else {
       const int phase_before = skill.sequence.current_phase();
       if (world.touching(arm_colliders, obstacles, 0.002)) arm_contact[static_cast<std::size_t>(phase_before)] += period;
       skill.sequence.update(in, out);
-      if (skill.sequence.current_phase() != phase_before || skill.sequence.status() != control::RunnerStatus::running)
+      const bool changed = skill.sequence.current_phase() != phase_before;
+      if (changed || skill.sequence.status() != control::RunnerStatus::running)
         snapshot(skill.sequence.log()[static_cast<std::size_t>(phase_before)].name, in.time);
+      if (skill.sequence.status() == control::RunnerStatus::running)
+        report_progress(skill.sequence.log()[static_cast<std::size_t>(skill.sequence.current_phase())].name, changed);
     }
     if (!out.command.allFinite()) out.command.setZero(N);
     robot.command_velocities(out.command);
@@ -164,6 +177,7 @@ control::RunnerStatus run_skill(T& task, Stage& stage, typename T::Material& mat
   const auto status = options.replay ? control::RunnerStatus::finished : skill.sequence.status();
   // hold still while the material comes to rest
   for (int s = 0; s < static_cast<int>(options.settle_seconds / world.dt()); ++s) {
+    report_progress("settle", s == 0);
     robot.command_velocities(Eigen::VectorXd::Zero(N));
     step();
     if (s % 10 == 0)
@@ -171,6 +185,7 @@ control::RunnerStatus run_skill(T& task, Stage& stage, typename T::Material& mat
   }
   result.trajectory = recorder.frames();
   result.sim_time_s = world.time() - start;
+  result.physics_ms = 1e3 * physics_s;
   snapshot("settled", result.sim_time_s);
   for (std::size_t k = 0; k < skill.sequence.log().size(); ++k) {
     const auto& e = skill.sequence.log()[k];
@@ -293,7 +308,9 @@ void simulate_here(T& task, const RobotSetup& robot, const EpisodeObject& tool_o
 
   // -- the skill, from the features, rehearsed then run ----------------------------------------------
   result.position_tolerance = task.parameters().tolerances.position;
+  const auto rehearsal_start = std::chrono::steady_clock::now();
   const auto parameters = reachable_parameters<N>(task, stage, material);
+  result.rehearsal_ms = 1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - rehearsal_start).count();
   if (const auto* why = std::get_if<std::string>(&parameters)) throw Refusal(*why);
   if (options.rehearse_only) {
     result.reason = "every goal within reach";
@@ -340,7 +357,7 @@ EpisodeResult simulate(T task, const RobotSetup& robot, const EpisodeObject& too
   EpisodeResult result = detail::simulate_once<N>(task, robot, tool_object, container_object, options);
   if (options.replay || options.rehearse_only || !result.out_of_reach) return result;
   const std::string first_reason = result.reason;
-  double wall = result.wall_time_s;
+  double wall = result.wall_time_s, rehearsal = result.rehearsal_ms;
   const double limit = options.base_advance + options.max_base_advance + 1e-9;
   EpisodeOptions closer = options;
   closer.rehearse_only = true;
@@ -348,14 +365,14 @@ EpisodeResult simulate(T task, const RobotSetup& robot, const EpisodeObject& too
   while (!within_reach && closer.base_advance + 0.05 <= limit) {
     closer.base_advance += 0.05;
     EpisodeResult probe = detail::simulate_once<N>(task, robot, tool_object, container_object, closer);
-    wall += probe.wall_time_s;
+    wall += probe.wall_time_s, rehearsal += probe.rehearsal_ms;
     within_reach = !probe.out_of_reach;
     if (!within_reach) result = std::move(probe);
   }
   if (!within_reach) {
     if (closer.base_advance > options.base_advance)
       result.reason += " (and so with the base driven up to " + metres(closer.base_advance - options.base_advance) + " closer)";
-    result.wall_time_s = wall;
+    result.wall_time_s = wall, result.rehearsal_ms = rehearsal;
     return result;
   }
   // one step beyond the first place within reach, unless that is too close: reach is not
@@ -366,14 +383,14 @@ EpisodeResult simulate(T task, const RobotSetup& robot, const EpisodeObject& too
   if (within + 0.05 <= limit) {
     closer.base_advance = within + 0.05;
     result = detail::simulate_once<N>(task, robot, tool_object, container_object, closer);
-    wall += result.wall_time_s;
+    wall += result.wall_time_s, rehearsal += result.rehearsal_ms;
   }
   if (result.out_of_reach) {
     closer.base_advance = within;
     result = detail::simulate_once<N>(task, robot, tool_object, container_object, closer);
-    wall += result.wall_time_s;
+    wall += result.wall_time_s, rehearsal += result.rehearsal_ms;
   }
-  result.wall_time_s = wall;
+  result.wall_time_s = wall, result.rehearsal_ms = rehearsal;
   char replay[64];
   std::snprintf(replay, sizeof replay, "replay with --set episode.base_advance=%.2f", closer.base_advance);
   result.warnings.push_back("the base drove " + metres(closer.base_advance - options.base_advance) + " closer to the table (" + replay +

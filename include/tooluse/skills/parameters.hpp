@@ -16,6 +16,11 @@ using Eigen::Vector3d;
 struct GoalTolerances {
   double position = 0.005;   ///< m, the dead band around a position goal
   double position_weight = 10.0;
+  /// 1/s: the rate the position error closes at. With a `position_step` (the cap on the error
+  /// the gain acts on, m; 0: none) a higher gain reaches the goal in bounded time: at most
+  /// gain × step m/s far away, exponential within a step of the goal.
+  double position_gain = 1.0;
+  double position_step = 0.0;
   double rotation_weight = 1.0;
   double rotation_gain = 3.0;
   double rotation_step = 0.1;  ///< rad, the cap on the rotation error the gain acts on

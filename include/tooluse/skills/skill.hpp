@@ -1,11 +1,13 @@
 #pragma once
 // What every skill is made of: a tool held in a link of the chain, features of that tool read
 // from perception, and phases that each drive one point of the tool to a goal while holding the
-// tool in a goal orientation (soft rows: a ±tol dead band of weight 10 on the position, three
-// rows of weight 1 on the rotation, gain 3, steps capped at 0.1 rad, as in the original).
+// tool in a goal orientation (soft rows: a ±tol dead band of weight 10 on the position, gain 1
+// by default; three rows of weight 1 on the rotation, gain 3, steps capped at 0.1 rad, as in the
+// original).
 //
 // Every goal is a run-time parameter: a skill is built once for a chain and its goals are filled
 // in from the scene, so the same compiled skill serves any tool and container.
+#include <limits>
 #include <memory>
 #include <string>
 
@@ -69,7 +71,7 @@ auto goal_phase(const kinematics::Chain& chain, expr::Parameters& parameters, co
   const auto task_R = ex::world_R_link(chain, link, link_R_task);
   auto soft = std::make_tuple(
       control::soft(ex::parameter(goals.target) - point, Vector3d::Constant(-tol.position), Vector3d::Constant(tol.position),
-                    tol.position_weight),
+                    tol.position_weight, tol.position_gain, tol.position_step > 0 ? tol.position_step : std::numeric_limits<double>::infinity()),
       control::soft(ex::rotation_error(task_R, ex::parameter(goals.goal_R)), Vector3d::Zero(), Vector3d::Zero(),
                     tol.rotation_weight, tol.rotation_gain, tol.rotation_step));
   auto controller = control::make_controller<N>(chain, &parameters, std::tuple<>{}, soft, options);
