@@ -28,13 +28,17 @@ episode::EpisodeResult scrape_default(std::uint64_t seed) {
   options.seed = seed;
   return episode::run_episode(Task::scrape, episode::kitchen_tool_object(scene.tool), episode::kitchen_container_object(scene.container), options);
 }
+
+/// The bundled PR2's right arm, base to tool frame, at a pose away from its joint limits.
+kinematics::Chain right_arm() {
+  return kinematics::Chain::build(kinematics::parse_urdf(robots::pr2_urdf), "base_link", "r_gripper_tool_frame");
+}
+Eigen::Matrix<double, 8, 1> arm_pose() { return (Eigen::Matrix<double, 8, 1>() << 0.2, -0.5, 0.1, -1.4, -1.2, 0.0, -0.6, 0.0).finished(); }
 }  // namespace
 
 TEST_CASE("a typed phase sequence drives the arm through its goals in order", "[skills]") {
-  const auto robot = kinematics::parse_urdf(robots::pr2_urdf);
-  const auto chain = kinematics::Chain::build(robot, "base_link", "r_gripper_tool_frame");
-  Eigen::Matrix<double, 8, 1> q;
-  q << 0.2, -0.5, 0.1, -1.4, -1.2, 0.0, -0.6, 0.0;
+  const auto chain = right_arm();
+  Eigen::Matrix<double, 8, 1> q = arm_pose();
   kinematics::ChainData<double, 8> fk(chain);
   kinematics::forward_kinematics(chain, q, fk);
   expr::Parameters parameters;
@@ -76,10 +80,8 @@ TEST_CASE("a typed phase sequence drives the arm through its goals in order", "[
 }
 
 TEST_CASE("a goal phase's capped position gain bounds the tool's speed and reaches the goal sooner", "[skills]") {
-  const auto robot = kinematics::parse_urdf(robots::pr2_urdf);
-  const auto chain = kinematics::Chain::build(robot, "base_link", "r_gripper_tool_frame");
-  Eigen::Matrix<double, 8, 1> q0;
-  q0 << 0.2, -0.5, 0.1, -1.4, -1.2, 0.0, -0.6, 0.0;
+  const auto chain = right_arm();
+  const Eigen::Matrix<double, 8, 1> q0 = arm_pose();
   kinematics::ChainData<double, 8> fk(chain);
   kinematics::forward_kinematics(chain, q0, fk);
   // a goal that no joint nears its limit on the way to (there the limit's own gain sets the pace)
