@@ -55,6 +55,7 @@ page="$root/docs/results.md"
   echo "The reasons are the episodes' own. Do not edit this page: run the script."
   for f in "$dir"/*.jsonl; do
     [ -e "$f" ] || continue
+    case "$f" in *.shard-*) continue ;; esac  # a sweep still running
     name="$(basename "$f" .jsonl)"
     echo
     echo "## $name"
