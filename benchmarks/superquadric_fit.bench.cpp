@@ -57,8 +57,9 @@ BENCHMARK(BM_Fit_Bent) TOOLUSE_POINT_COUNTS;
 void BM_Recovery(benchmark::State& state) {
   const auto condition = static_cast<sq::RecoveryCondition>(state.range(0));
   const int cases = static_cast<int>(state.range(1));
+  const auto sampling = static_cast<sq::RecoverySampling>(state.range(2));
   std::vector<sq::RecoveryCase> inputs;
-  for (int k = 0; k < cases; ++k) inputs.push_back(sq::make_recovery_case(condition, 1000 + static_cast<std::uint64_t>(k)));
+  for (int k = 0; k < cases; ++k) inputs.push_back(sq::make_recovery_case(condition, 1000 + static_cast<std::uint64_t>(k), sampling));
   int successes = 0;
   std::vector<double> times;
   double points = 0;
@@ -73,12 +74,12 @@ void BM_Recovery(benchmark::State& state) {
     }
   }
   std::sort(times.begin(), times.end());
-  state.SetLabel(std::string(sq::to_string(condition)));
+  state.SetLabel(std::string(sq::to_string(condition)) + ", " + std::string(sq::to_string(sampling)));
   state.counters["success_pct"] = 100.0 * successes / cases;
   state.counters["median_fit_ms"] = times[times.size() / 2];
   state.counters["mean_points"] = points / (static_cast<double>(cases) * static_cast<double>(state.iterations()));
 }
-BENCHMARK(BM_Recovery)->ArgsProduct({{0, 1, 2, 3, 4}, {100}})->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Recovery)->ArgsProduct({{0, 1, 2, 3, 4}, {100}, {0, 1}})->Iterations(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

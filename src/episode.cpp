@@ -1,15 +1,20 @@
-// tooluse::compiled: run_episode, which dispatches to the three bundled tasks. Their episodes are
-// instantiated in episode_<task>.cpp, one translation unit each, so that they compile in parallel.
-#include "tooluse/episode/simulate.hpp"
-#include "tooluse/episode/tasks.hpp"
+// tooluse::compiled: run_episode, which dispatches to the three bundled tasks' episodes
+// (bundled_episodes.hpp). It includes no task, skill or simulator header.
+#include "tooluse/core/error.hpp"
+#include "tooluse/episode/episode.hpp"
+
+#include "bundled_episodes.hpp"
 
 namespace tooluse::episode {
-extern template EpisodeResult simulate<pr2_arm_dof, Scrape>(Scrape, const RobotSetup&, const EpisodeObject&,
-                                                            const std::optional<EpisodeObject>&, const EpisodeOptions&);
-extern template EpisodeResult simulate<pr2_arm_dof, Scoop>(Scoop, const RobotSetup&, const EpisodeObject&,
-                                                           const std::optional<EpisodeObject>&, const EpisodeOptions&);
-extern template EpisodeResult simulate<pr2_arm_dof, Cut>(Cut, const RobotSetup&, const EpisodeObject&, const std::optional<EpisodeObject>&,
-                                                         const EpisodeOptions&);
-}  // namespace tooluse::episode
 
-#include "tooluse/episode/episode-inl.hpp"
+EpisodeResult run_episode(Task task, const EpisodeObject& tool_object, const std::optional<EpisodeObject>& container_object,
+                          const EpisodeOptions& options) {
+  switch (task) {
+    case Task::scrape: return detail::run_scrape(tool_object, container_object, options);
+    case Task::scoop: return detail::run_scoop(tool_object, container_object, options);
+    case Task::cut: return detail::run_cut(tool_object, container_object, options);
+  }
+  throw Error("unknown task");
+}
+
+}  // namespace tooluse::episode

@@ -1,8 +1,11 @@
-// tooluse::compiled: the cut episode on the bundled PR2, instantiated once.
+// tooluse::compiled: the cut episode on the bundled PR2, compiled once.
+#include "tooluse/episode/cut_task.hpp"
 #include "tooluse/episode/simulate.hpp"
-#include "tooluse/episode/tasks.hpp"
 
-namespace tooluse::episode {
-template EpisodeResult simulate<pr2_arm_dof, Cut>(Cut, const RobotSetup&, const EpisodeObject&, const std::optional<EpisodeObject>&,
-                                                  const EpisodeOptions&);
-}  // namespace tooluse::episode
+#include "bundled_episodes.hpp"
+
+namespace tooluse::episode::detail {
+EpisodeResult run_cut(const EpisodeObject& tool, const std::optional<EpisodeObject>& container, const EpisodeOptions& options) {
+  return simulate(Cut{options.cut}, tool, container, options);
+}
+}  // namespace tooluse::episode::detail

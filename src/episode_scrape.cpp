@@ -1,8 +1,11 @@
-// tooluse::compiled: the scrape episode on the bundled PR2, instantiated once.
+// tooluse::compiled: the scrape episode on the bundled PR2, compiled once.
+#include "tooluse/episode/scrape_task.hpp"
 #include "tooluse/episode/simulate.hpp"
-#include "tooluse/episode/tasks.hpp"
 
-namespace tooluse::episode {
-template EpisodeResult simulate<pr2_arm_dof, Scrape>(Scrape, const RobotSetup&, const EpisodeObject&, const std::optional<EpisodeObject>&,
-                                                  const EpisodeOptions&);
-}  // namespace tooluse::episode
+#include "bundled_episodes.hpp"
+
+namespace tooluse::episode::detail {
+EpisodeResult run_scrape(const EpisodeObject& tool, const std::optional<EpisodeObject>& container, const EpisodeOptions& options) {
+  return simulate(Scrape{options.scrape}, tool, container, options);
+}
+}  // namespace tooluse::episode::detail

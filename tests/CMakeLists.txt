@@ -148,7 +148,9 @@ endforeach()
 list(REMOVE_DUPLICATES header_groups)
 set(header_check_targets "")
 foreach(group IN LISTS header_groups)
-  add_library(tooluse_header_check_${group} OBJECT ${header_sources_${group}})
+  # Built by the test below, not by the build: a header change recompiles what uses it, and the
+  # check itself waits for ctest.
+  add_library(tooluse_header_check_${group} OBJECT EXCLUDE_FROM_ALL ${header_sources_${group}})
   string(REGEX REPLACE "_definitions$" "" component ${group})
   if(component STREQUAL "io_perception")
     target_link_libraries(tooluse_header_check_${group} PRIVATE tooluse::io tooluse::perception tooluse_build_flags)

@@ -1,4 +1,5 @@
 #include "tooluse/superquadric/sampling.hpp"
+#include "tooluse/superquadric/synthetic.hpp"
 
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -59,4 +60,39 @@ TEST_CASE("meshes approximate the surface", "[superquadric][sampling]") {
   sq::Posed<sq::Superellipsoid<double>> posed{sphere, Eigen::Isometry3d(Eigen::Translation3d(1, 2, 3))};
   CHECK((sq::triangle_mesh(posed).vertices.rowwise().mean() - Vector3d(1, 2, 3)).norm() < 1e-9);
   CHECK_THROWS_WITH(sq::triangle_mesh(sphere, 1, 2), Catch::Contains("at least"));
+}
+
+TEST_CASE("grid thinning keeps each occupied cell's centroid", "[superquadric][sampling]") {
+  tooluse::Points3 p(3, 5);
+  // three points in cell (0, 0, 0), two in cell (1, 0, -1) of side 0.2
+  p << 0.01, 0.05, 0.09, 0.21, 0.39,  //
+      0.02, 0.10, 0.18, 0.01, 0.03,   //
+      0.03, 0.03, 0.03, -0.10, -0.02;
+  const tooluse::Points3 thinned = sq::thin_on_grid(p, 0.2);
+  REQUIRE(thinned.cols() == 2);
+  // in the order of the cells' indices: (0, 0, 0), then (1, 0, -1)
+  CHECK((thinned.col(0) - Vector3d(0.05, 0.10, 0.03)).norm() < 1e-12);
+  CHECK((thinned.col(1) - Vector3d(0.30, 0.02, -0.06)).norm() < 1e-12);
+}
+
+TEST_CASE("the recovery protocol's grid sampling stays on the surface, one point a cell", "[superquadric][sampling]") {
+  const auto c = sq::make_recovery_case(sq::RecoveryCondition::complete, 7, sq::RecoverySampling::grid);
+  const auto again = sq::make_recovery_case(sq::RecoveryCondition::complete, 7, sq::RecoverySampling::grid);
+  CHECK(c.cloud == again.cloud);
+  const sq::Superellipsoid<double> shape{c.truth.scale, c.truth.e1, c.truth.e2};
+  const tooluse::Points3 local = c.truth.world_T_shape.inverse() * c.cloud;
+  const tooluse::Points3 surface = sq::sample_surface(shape, 0.01);
+  // A centroid is within the points' enclosing radius of one of them (their variance about it is at
+  // most that radius squared), so within a cube's circumradius, 0.1 sqrt(3), of the surface; on
+  // average it is off by the patch's bulge only.
+  double worst = 0, total = 0;
+  for (Eigen::Index i = 0; i < local.cols(); ++i) {
+    const double d = std::sqrt((surface.colwise() - local.col(i)).colwise().squaredNorm().minCoeff());
+    worst = std::max(worst, d);
+    total += d;
+  }
+  CHECK(total / static_cast<double>(local.cols()) < 0.01);
+  CHECK(worst < 0.1 * std::sqrt(3.0) + 0.01);
+  // no two points share a cell: thinning the thinned cloud again keeps all of them
+  CHECK(sq::thin_on_grid(c.cloud, 0.2).cols() == c.cloud.cols());
 }

@@ -74,6 +74,8 @@ struct Stage {
   const perception::ToolPart& action_part() const { return tool.model.parts.at(static_cast<std::size_t>(tool.features.action_part)); }
   /// The hand's pose in the chain's root frame, now.
   Eigen::Isometry3d root_T_hand() const { return root_T_world * robot_body->world_T_link(robot.hand()); }
+  /// The shoulder in a frame given as frame_T_world.
+  Vector3d shoulder_in(const Eigen::Isometry3d& frame_T_world) const { return frame_T_world * robot.world_p_shoulder; }
   /// The perceived rim in the chain's root frame.
   perception::Rim rim_in_root() const {
     perception::Rim rim = container->model.rim;

@@ -3,8 +3,11 @@
 // and its success measure, so that tests and benchmarks score fits the same way.
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
+#include <map>
 #include <numeric>
+#include <tuple>
 #include <string_view>
 #include <vector>
 
@@ -27,6 +30,30 @@ inline std::string_view to_string(RecoveryCondition c) {
   return "unknown";
 }
 
+/// How the protocol's surface is sampled: at equal arc length 0.2 (the project's sampler), or
+/// densely and then thinned to the centroid of each occupied cell of a 0.2-unit grid, as a voxel
+/// filter does (fewer, less regular points: a point's neighbours are 0.2 to 0.35 away).
+enum class RecoverySampling { arc_length, grid };
+
+inline std::string_view to_string(RecoverySampling s) { return s == RecoverySampling::grid ? "grid" : "arc-length"; }
+
+/// The centroid of the points in each occupied cube of side `cell`, in the order of the cells.
+inline Points3 thin_on_grid(const Points3& points, double cell) {
+  std::map<std::tuple<long, long, long>, std::pair<Eigen::Vector3d, int>> cells;
+  for (Eigen::Index i = 0; i < points.cols(); ++i) {
+    const Eigen::Vector3d p = points.col(i);
+    auto& [sum, count] = cells[{std::lround(std::floor(p.x() / cell)), std::lround(std::floor(p.y() / cell)),
+                                std::lround(std::floor(p.z() / cell))}];
+    if (count == 0) sum.setZero();
+    sum += p;
+    ++count;
+  }
+  Points3 out(3, static_cast<Eigen::Index>(cells.size()));
+  Eigen::Index k = 0;
+  for (const auto& [key, value] : cells) out.col(k++) = value.first / value.second;
+  return out;
+}
+
 struct RecoveryCase {
   SuperquadricModel truth;
   Points3 cloud;
@@ -47,10 +74,11 @@ inline Eigen::Vector3d uniform_vector(Rng& rng, double lo, double hi) {
 }
 
 /// One case of the protocol: e ~ U[0.004, 2.004], a ~ U[0.5, 2.5], random rotation,
-/// t ~ U[-0.1, 0.1]^3, surface sampled at arc length 0.2; partial = the 60 % of points nearest a
+/// t ~ U[-0.1, 0.1]^3, surface sampled at arc length 0.2 (or thinned on a 0.2 grid); partial = the 60 % of points nearest a
 /// random surface point; noise = U[-0.05 a1, 0.05 a1] per coordinate; outliers = N(t, 2 I), 40 %
 /// of the point count added.
-inline RecoveryCase make_recovery_case(RecoveryCondition condition, std::uint64_t seed) {
+inline RecoveryCase make_recovery_case(RecoveryCondition condition, std::uint64_t seed,
+                                       RecoverySampling sampling = RecoverySampling::arc_length) {
   Rng rng(seed);
   RecoveryCase out;
   SuperquadricModel& m = out.truth;
@@ -61,7 +89,9 @@ inline RecoveryCase make_recovery_case(RecoveryCondition condition, std::uint64_
   m.world_T_shape.linear() = random_rotation(rng);
   m.world_T_shape.translation() = uniform_vector(rng, -0.1, 0.1);
   const Superellipsoid<double> shape{m.scale, m.e1, m.e2};
-  Points3 points = m.world_T_shape * sample_surface(shape, 0.2);
+  constexpr double kSpacing = 0.2;
+  Points3 points = sampling == RecoverySampling::grid ? thin_on_grid(m.world_T_shape * sample_surface(shape, kSpacing / 8), kSpacing)
+                                                      : Points3(m.world_T_shape * sample_surface(shape, kSpacing));
 
   const bool partial = condition == RecoveryCondition::partial || condition == RecoveryCondition::partial_noise ||
                        condition == RecoveryCondition::partial_noise_outliers;

@@ -1,0 +1,116 @@
+#pragma once
+// The bundled scoop as an EpisodeTask type: grains poured into a container are scooped out.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "tooluse/episode/rehearsal.hpp"
+#include "tooluse/episode/task.hpp"
+#include "tooluse/geometry/collision_shapes.hpp"
+#include "tooluse/geometry/pool.hpp"
+#include "tooluse/geometry/primitives.hpp"
+#include "tooluse/geometry/scanner.hpp"
+#include "tooluse/perception/container_queries.hpp"
+#include "tooluse/skills/scoop.hpp"
+
+namespace tooluse::episode {
+
+/// Grains poured into the container are scooped out with the tool's hollow. Success: at least
+/// `min_grains_held` are above the rim after the lift.
+struct Scoop {
+  struct Material {
+    std::optional<sim::Grains> grains;
+    std::optional<double> contents_depth;  ///< the material's level below the rim, seen from the head
+  };
+  using Parameters = ScoopParameters;
+  Parameters settings{};
+
+  std::string name() const { return "scoop"; }
+  std::string metric_name() const { return "grains held after the lift"; }
+  bool needs_container() const { return true; }
+  const Parameters& parameters() const { return settings; }
+  perception::ToolPerception perceive_tool(const Points3& cloud, const perception::PerceptionOptions& options) const {
+    return perception::perceive_tool(cloud, Task::scoop, options);
+  }
+  /// The hollow must stay open in the collision shape: the 12 mm cell filled the scanned YCB
+  /// spoon's 3 mm hollow in, and it held 2 grains out of the YCB bowl; at 6 mm it held 4.
+  double collision_cell(const perception::ToolPerception& tool, double cell) const {
+    const double hollow = tool.model.parts[static_cast<std::size_t>(tool.features.action_part)].cavity.max_depth;
+    return hollow > 0 ? std::clamp(2 * hollow, std::min(0.004, cell), cell) : cell;
+  }
+  /// Poured from above the rim, over the middle of the container's mouth.
+  void place_material(Stage& stage, Material& material) const {
+    const ContainerInScene& c = *stage.container;
+    const EpisodeOptions& options = stage.options;
+    const HeightMap map = height_map(c.mesh, 0.004);
+    Pool brim;
+    try {
+      brim = pool_up_to(map, std::numeric_limits<double>::infinity());
+    } catch (const Error& e) {
+      throw Refusal(std::string("nothing can be poured into the container: ") + e.what());
+    }
+    sim::GrainsOptions go = options.grains;
+    if (options.grains_fill > 0) {
+      // the hollow under a jar's shoulder counts too, though it is not seen from above
+      const Pool fill = pool_up_to(c.mesh, map, brim.bottom + options.grains_fill * (brim.spill - brim.bottom));
+      const double grain_volume = 4.0 / 3.0 * std::numbers::pi * std::pow(go.radius, 3);
+      go.count = std::clamp(static_cast<int>(std::lround(0.58 * fill.volume / grain_volume)), 1, options.max_grains);
+    }
+    const double mouth_radius = std::sqrt(brim.area / std::numbers::pi);
+    if (!(0.7 * mouth_radius > go.radius))
+      throw Refusal("the container's mouth (" + metres(2 * mouth_radius) + " across) is too narrow to pour grains of " + metres(2 * go.radius) +
+                  " into");
+    material.grains.emplace(stage.world, Vector3d(brim.centroid.x(), brim.centroid.y(), c.top + 0.005), 0.7 * mouth_radius, go);
+    stage.result.material_radius = go.radius;
+    stage.result.grains_poured = go.count;
+  }
+  /// Poured grains first fall from their column's top (a narrow mouth stacks them high).
+  double settle_seconds(const Stage& stage, const Material& material) const {
+    const double bottom = stage.container->bottom;
+    double highest = bottom;
+    for (const Vector3d& p : material.grains->positions()) highest = std::max(highest, p.z());
+    return 1.5 + std::sqrt(2 * (highest - bottom) / 9.81);
+  }
+  void after_settle(Stage& stage, Material& material) const {
+    const ContainerInScene& c = *stage.container;
+    // what the pour left in the container: inside its footprint's box, not above its top
+    const Vector3d lo = c.mesh.vertices.rowwise().minCoeff(), hi = c.mesh.vertices.rowwise().maxCoeff();
+    const sim::Grains& grains = *material.grains;
+    stage.result.grains_settled_in = grains.count_where([&](const Vector3d& p) {
+      return p.x() > lo.x() && p.x() < hi.x() && p.y() > lo.y() && p.y() < hi.y() && p.z() < c.top;
+    });
+    if (stage.result.grains_settled_in < grains.count() * 19 / 20)
+      stage.result.warnings.push_back(std::to_string(grains.count() - stage.result.grains_settled_in) + " of the " +
+                                      std::to_string(grains.count()) + " grains poured did not settle in the container");
+    // the contents' level, seen from the head once the grains have settled: the scoop goes into
+    // the material, wherever it lies, not to a bottom under a full container
+    const TriangleMesh seen = merged(c.mesh, spheres_mesh(grains.positions(), stage.options.grains.radius));
+    material.contents_depth =
+        perception::contents_depth(c.model, scan_mesh(seen, stage.head_views, stage.options.scan.camera, stage.options.seed + 2).points);
+  }
+  template <int N>
+  auto skill(const Stage& stage, const Material& material, const Parameters& p) const {
+    const perception::ContainerModel& seen = stage.container->model;
+    skills::ScoopScene scene;
+    scene.rim = stage.rim_in_root();
+    // a mouth that hides the bottom gives only a lower bound; contents seen deeper raise it
+    scene.depth = std::max(seen.depth, material.contents_depth.value_or(0.0));
+    scene.contents_depth = material.contents_depth;
+    scene.depth_is_lower_bound = seen.depth_is_lower_bound;
+    if (scene.depth_is_lower_bound) scene.depth_bound = perception::depth_bound(seen);
+    scene.head_depth = stage.action_part().extent(2);
+    scene.bowl_depth = stage.action_part().cavity.max_depth;
+    scene.far_direction = skills::horizontal(scene.rim.centre - stage.shoulder_in(stage.root_T_world));
+    return skills::make_scoop<N>(stage.robot.chain, stage.held, scene, p);
+  }
+  std::vector<Vector3d> material_positions(const Material& material) const { return material.grains->positions(); }
+  sim::Metric verdict(const Stage& stage, const Material& material) const {
+    const double top = stage.container->top;
+    const int held = material.grains->count_where([&](const Vector3d& p) { return p.z() > top + 0.03; });
+    const int needed = stage.options.min_grains_held;
+    return {metric_name(), static_cast<double>(held), static_cast<double>(needed), held >= needed};
+  }
+};
+
+}  // namespace tooluse::episode
