@@ -14,6 +14,7 @@ struct TrialsArguments {
   std::string task = "scrape", tools, containers, shard, out;
   std::vector<std::string> settings;  ///< NAME=VALUE
   int seeds = 1;
+  bool resume = false;  ///< keep the trials already in `out` and run only the others
 };
 struct ReportArguments {
   std::vector<std::string> inputs;

@@ -190,6 +190,49 @@ int run_episode_command(const RunArguments& a) {
   return r.success ? 0 : 3;
 }
 
+namespace {
+std::string trial_key(const std::string& tool, const std::string& container, int seed) {
+  return tool + '\n' + container + '\n' + std::to_string(seed);
+}
+
+/// The trials a results file already holds, for `trials --resume`: the key of each (tool file,
+/// container file, seed). A last line cut short (a sweep stopped mid-write) is dropped and the file
+/// rewritten without it; any other line that is not a trial of this task with these settings stops
+/// the sweep, since the file would then mix two sweeps.
+std::set<std::string> trials_done(const std::string& path, const std::string& task, const nlohmann::json& settings) {
+  std::set<std::string> done;
+  std::ifstream in(path);
+  if (!in) return done;  // nothing yet: the whole sweep runs
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);)
+    if (!line.empty()) lines.push_back(line);
+  in.close();
+  std::vector<std::string> kept;
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    const auto j = nlohmann::json::parse(lines[i], nullptr, false);
+    const std::string where = path + " line " + std::to_string(i + 1);
+    if (j.is_discarded() || !j.is_object()) {
+      if (i + 1 == lines.size()) {
+        std::fprintf(stderr, "tooluse trials: %s is cut short; it is run again\n", where.c_str());
+        break;
+      }
+      throw tooluse::Error(where + " is not JSON: --resume needs the file a sweep wrote");
+    }
+    if (j.value("task", "") != task) throw tooluse::Error(where + " is a trial of '" + j.value("task", "") + "', not of '" + task + "'");
+    if (j.value("settings", nlohmann::json::object()) != (settings.empty() ? nlohmann::json::object() : settings))
+      throw tooluse::Error(where + " was run with other settings (" + j.value("settings", nlohmann::json::object()).dump() + ")");
+    if (!j.contains("tool_source") || !j.contains("seed")) throw tooluse::Error(where + " has no tool_source or seed");
+    done.insert(trial_key(j["tool_source"].get<std::string>(), j.value("container_source", ""), j["seed"].get<int>()));
+    kept.push_back(lines[i]);
+  }
+  if (kept.size() != lines.size()) {
+    std::ofstream out(path, std::ios::trunc);
+    for (const auto& line : kept) out << line << '\n';
+  }
+  return done;
+}
+}  // namespace
+
 int run_trials_command(const TrialsArguments& a) {
   const tooluse::Task task = tooluse::parse_task(a.task);
   int shard = 0, shards = 1;
@@ -206,16 +249,25 @@ int run_trials_command(const TrialsArguments& a) {
     std::string tool, container;
     int seed;
   };
+  if (a.resume && a.out.empty()) throw tooluse::Error("--resume needs --out: the file whose trials are kept");
+  const std::set<std::string> done_before = a.resume ? trials_done(a.out, a.task, settings) : std::set<std::string>{};
   std::vector<Trial> trials;
-  int index = 0;
+  int index = 0, kept = 0;
   for (const auto& t : tools)
     for (const auto& c : containers)
-      for (int s = 0; s < a.seeds; ++s, ++index)
-        if (index % shards == shard) trials.push_back({t, c, s});
+      for (int s = 0; s < a.seeds; ++s, ++index) {
+        if (index % shards != shard) continue;
+        if (done_before.count(trial_key(t, c, s))) {
+          ++kept;
+          continue;
+        }
+        trials.push_back({t, c, s});
+      }
+  if (a.resume) std::fprintf(stderr, "tooluse trials: %d trials already in %s, %zu to run\n", kept, a.out.c_str(), trials.size());
   if (!a.out.empty() && fs::path(a.out).has_parent_path()) fs::create_directories(fs::path(a.out).parent_path());
   std::ofstream file;
   if (!a.out.empty()) {
-    file.open(a.out);
+    file.open(a.out, a.resume ? std::ios::app : std::ios::trunc);
     if (!file) throw tooluse::Error("cannot write '" + a.out + "'");
   }
   std::ostream& out = a.out.empty() ? std::cout : file;

@@ -6,7 +6,7 @@
 //   tooluse run --task scrape|scoop|cut [--tool MESH|NAME] [--container MESH|NAME]
 //               [--tool-cloud CLOUD] [--container-cloud CLOUD] [--seed N] [--json] [--out DIR]
 //               [--no-pictures] [--replay TRAJECTORY.csv] [--set NAME=VALUE]...
-//   tooluse trials --task T --tools LIST --containers LIST [--seeds K] [--shard I/N] --out F.jsonl
+//   tooluse trials --task T --tools LIST --containers LIST [--seeds K] [--shard I/N] --out F.jsonl [--resume]
 //                  [--set NAME=VALUE]...
 //   tooluse settings [--task T] [--markdown]
 //   tooluse report F.jsonl... [--picture HEAT.png] [--reasons]
@@ -203,6 +203,7 @@ int main(int argc, char** argv) {
   trials->add_option("--shard", ta.shard, "I/N: run only trials I, I+N, I+2N, ... (0 <= I < N), for parallel jobs");
   trials->add_option("--out", ta.out, "results file, one JSON line per trial (default: standard output)");
   trials->add_option("--set", ta.settings, "NAME=VALUE: change one of every episode's options (tooluse settings lists them)");
+  trials->add_flag("--resume", ta.resume, "keep the trials already in --out (a sweep cut short) and run only the others");
 
   auto* settings = app.add_subcommand("settings", "the options --set can change: name, default value, unit, range, meaning");
   std::string settings_task;

@@ -6,6 +6,7 @@
 #
 #   bash scripts/results.sh                       # rewrite the page from the stored results
 #   bash scripts/results.sh --run kitchen-cut ycb-scrape
+#   RESUME=1 bash scripts/results.sh --run ycb-scoop   # go on with the shards of a sweep cut short
 #
 # Sweeps: kitchen-cut, kitchen-scrape, kitchen-scoop (every bundled tool and container), ycb-cut,
 # ycb-scrape, ycb-scoop (the YCB tools with the YCB, pan and bundled containers; needs the assets).
@@ -38,11 +39,12 @@ if [ "${1:-}" = "--run" ]; then
   built_from="$("$cli" --version | sed -n 's/.*(\(.*\))$/\1/p')"  # the commit the CLI was built from
   for name in "$@"; do
     args="$(sweep_arguments "$name")"
-    rm -f "$dir/$name".shard-*.jsonl
+    resume=""
+    if [ "${RESUME:-0}" = 1 ]; then resume="--resume"; else rm -f "$dir/$name".shard-*.jsonl; fi
     # shellcheck disable=SC2086
-    parallel --will-cite -j2 "$cli" trials $args --seeds "$seeds" --shard {}/2 --out "$dir/$name.shard-{}.jsonl" ::: 0 1
+    parallel --will-cite -j2 "$cli" trials $args --seeds "$seeds" --shard {}/2 $resume --out "$dir/$name.shard-{}.jsonl" ::: 0 1
     cat "$dir/$name".shard-*.jsonl > "$dir/$name.jsonl" && rm -f "$dir/$name".shard-*.jsonl
-    { echo "trials $args --seeds $seeds" | sed "s#$root/##g; s#$A#ASSETS#g"; echo "$built_from"; date -u +%F; } > "$dir/$name.run"
+    { echo "trials $args --seeds $seeds" | sed "s#$root/##g; s#$A#ASSETS#g"; echo "$built_from${resume:+ (finished by a resumed run)}"; date -u +%F; } > "$dir/$name.run"
   done
 fi
 

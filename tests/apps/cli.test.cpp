@@ -230,3 +230,53 @@ TEST_CASE("tooluse --version names the commit it was built from", "[cli]") {
     CHECK_THAT(r.out, Catch::Contains("(unknown)"));
   }
 }
+
+TEST_CASE("tooluse trials --resume runs only the trials its file lacks", "[cli][skills]") {
+  // a spatula has no blade: each cut trial is a quick refusal
+  const std::string file = "cli_resume.jsonl";
+  std::remove(file.c_str());
+  REQUIRE(run("trials --task cut --tools spatula_flat --out " + file).exit_code == 0);
+  auto lines = [&] {
+    std::vector<std::string> out;
+    std::ifstream in(file);
+    for (std::string line; std::getline(in, line);) out.push_back(line);
+    return out;
+  };
+  const std::vector<std::string> first = lines();
+  REQUIRE(first.size() == 1);
+  SECTION("the missing seeds are added, the kept line is untouched") {
+    const Run r = run("trials --task cut --tools spatula_flat --seeds 3 --resume --out " + file);
+    INFO(r.out);
+    CHECK(r.exit_code == 0);
+    CHECK_THAT(r.out, Catch::Contains("1 trials already in " + file + ", 2 to run"));
+    const auto now = lines();
+    REQUIRE(now.size() == 3);
+    CHECK(now[0] == first[0]);
+    std::vector<int> seeds;
+    for (const auto& line : now) seeds.push_back(nlohmann::json::parse(line).at("seed").get<int>());
+    CHECK(seeds == std::vector<int>{0, 1, 2});
+  }
+  SECTION("a last line cut short is run again") {
+    std::ofstream(file, std::ios::app) << R"({"task":"cut","tool":"spa)";
+    const Run r = run("trials --task cut --tools spatula_flat --seeds 2 --resume --out " + file);
+    INFO(r.out);
+    CHECK(r.exit_code == 0);
+    CHECK_THAT(r.out, Catch::Contains("line 2 is cut short"));
+    const auto now = lines();
+    REQUIRE(now.size() == 2);
+    CHECK(nlohmann::json::parse(now[1]).at("seed").get<int>() == 1);
+  }
+  SECTION("a file of another sweep is refused") {
+    const Run other = run("trials --task scrape --tools spatula_flat --containers bowl --resume --out " + file);
+    CHECK(other.exit_code == 1);
+    CHECK_THAT(other.out, Catch::Contains("line 1 is a trial of 'cut', not of 'scrape'"));
+    const Run settings = run("trials --task cut --tools spatula_flat --set cut.pull_length=0.1 --resume --out " + file);
+    CHECK(settings.exit_code == 1);
+    CHECK_THAT(settings.out, Catch::Contains("line 1 was run with other settings"));
+    const Run no_file = run("trials --task cut --tools spatula_flat --resume");
+    CHECK(no_file.exit_code == 1);
+    CHECK_THAT(no_file.out, Catch::Contains("--resume needs --out"));
+    CHECK(lines() == first);
+  }
+  std::remove(file.c_str());
+}
