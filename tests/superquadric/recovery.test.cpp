@@ -17,14 +17,15 @@ constexpr int kCases = 10;  // the sanitizer stage checks memory, not statistics
 constexpr int kCases = 30;
 #endif
 
-double success_rate(sq::RecoveryCondition condition) {
+double success_rate(sq::RecoveryCondition condition, sq::RecoverySampling sampling = sq::RecoverySampling::arc_length) {
   int successes = 0;
   for (int k = 0; k < kCases; ++k) {
-    const auto c = sq::make_recovery_case(condition, 1000 + static_cast<std::uint64_t>(k));
+    const auto c = sq::make_recovery_case(condition, 1000 + static_cast<std::uint64_t>(k), sampling);
     successes += sq::recovery_error(c.truth, sq::fit(c.cloud).model) < 0.05;
   }
   const double rate = static_cast<double>(successes) / kCases;
-  std::printf("recovery %-24s %d/%d\n", std::string(sq::to_string(condition)).c_str(), successes, kCases);
+  std::printf("recovery %-24s %-10s %d/%d\n", std::string(sq::to_string(condition)).c_str(), std::string(sq::to_string(sampling)).c_str(),
+              successes, kCases);
   return rate;
 }
 }  // namespace
@@ -43,4 +44,14 @@ TEST_CASE("recovery: partial + noise + 40 % outliers (EMS 70 %)", "[superquadric
 }
 TEST_CASE("recovery: complete + 40 % outliers (EMS 90 %)", "[superquadric][recovery]") {
   CHECK(success_rate(sq::RecoveryCondition::complete_outliers) >= (kCases == 30 ? 0.96 : 0.90));
+}
+
+TEST_CASE("recovery: every condition on clouds thinned on a grid (EMS 100, 100, 73, 70, 90 %)", "[superquadric][recovery]") {
+  // floors: the successes measured on these 30 seeds
+  using C = sq::RecoveryCondition;
+  for (const auto& [condition, successes] : {std::pair{C::complete, 30}, std::pair{C::partial, 29}, std::pair{C::partial_noise, 25},
+                                             std::pair{C::partial_noise_outliers, 24}, std::pair{C::complete_outliers, 29}}) {
+    INFO(sq::to_string(condition));
+    CHECK(success_rate(condition, sq::RecoverySampling::grid) >= (kCases == 30 ? successes / 30.0 : 0.7));
+  }
 }
