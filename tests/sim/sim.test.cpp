@@ -44,9 +44,9 @@ struct BowlWithGrains {
   tooluse::BowlDimensions bowl;
   Vector3d origin;
   sim::Grains grains;
-  BowlWithGrains(sim::World& world, int count, bool as_pieces)
+  BowlWithGrains(sim::World& world, int count, bool as_pieces, double rest_speed = 0.0)
       : origin(world.options().table_top_centre + Vector3d(0, 0, bowl.wall)),
-        grains(with_bowl(world, as_pieces), origin + Vector3d(0, 0, 0.01), bowl.bottom_radius, options(count)) {}
+        grains(with_bowl(world, as_pieces), origin + Vector3d(0, 0, 0.01), bowl.bottom_radius, options(count, rest_speed)) {}
   sim::World& with_bowl(sim::World& world, bool as_pieces) const {
     if (as_pieces)
       world.add_static_compound("bowl", tooluse::bowl_convex_pieces(bowl), at(origin));
@@ -54,10 +54,11 @@ struct BowlWithGrains {
       world.add_static_mesh("bowl", tooluse::make_bowl(bowl), at(origin));
     return world;
   }
-  static sim::GrainsOptions options(int count) {
+  static sim::GrainsOptions options(int count, double rest_speed) {
     sim::GrainsOptions g;
     g.count = count;
     g.radius = 0.008;
+    g.rest_speed = rest_speed;
     return g;
   }
 };
@@ -152,6 +153,54 @@ TEST_CASE("grains settle and stay in a bowl", "[sim][materials]") {
     for (const btRigidBody* b : scene.grains.bodies()) fastest = std::max(fastest, double(b->getLinearVelocity().length()));
     CHECK(fastest < 0.02);
   }
+}
+
+TEST_CASE("grains at rest away from a moving body freeze, and wake when it comes to them", "[sim][materials]") {
+  struct Outcome {
+    int frozen_settled = 0, frozen_end = 0, inside = 0;
+    double moved_most = 0, frozen_moved_most = 0;
+    std::vector<Vector3d> end;
+  };
+  auto run = [] {
+    sim::World world;
+    BowlWithGrains scene(world, 60, false, 0.02);
+    // a pusher 5 cm wide, held 30 cm above the bowl, then lowered into the grains at 5 cm/s
+    btRigidBody* pusher = world.add_box("pusher", Vector3d(0.025, 0.025, 0.01), 0.0, at(scene.origin + Vector3d(0.03, 0, 0.3)));
+    pusher->setCollisionFlags(pusher->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
+    auto step = [&] {
+      scene.grains.freeze_at_rest(world, {sim::bounding_box(pusher)});
+      world.step();
+    };
+    while (world.time() < 3.0) step();
+    Outcome o;
+    o.frozen_settled = scene.grains.frozen_count();
+    const std::vector<Vector3d> settled = scene.grains.positions();
+    std::vector<bool> frozen_then(settled.size());
+    for (std::size_t i = 0; i < settled.size(); ++i) frozen_then[i] = scene.grains.bodies()[i]->isStaticObject();
+    while (world.time() < 4.0) step();  // the pusher still far: nothing frozen moves
+    const std::vector<Vector3d> later = scene.grains.positions();
+    for (std::size_t i = 0; i < settled.size(); ++i)
+      if (frozen_then[i]) o.frozen_moved_most = std::max(o.frozen_moved_most, (later[i] - settled[i]).norm());
+    for (double z = 0.3; z > 0.02; z -= 0.05 * world.dt()) {
+      btTransform T = pusher->getWorldTransform();
+      T.setOrigin(sim::to_bt(Vector3d(scene.origin + Vector3d(0.03, 0, z))));
+      pusher->setWorldTransform(T);
+      step();
+    }
+    o.frozen_end = scene.grains.frozen_count();
+    o.end = scene.grains.positions();
+    for (std::size_t i = 0; i < settled.size(); ++i) o.moved_most = std::max(o.moved_most, (o.end[i] - settled[i]).norm());
+    o.inside = scene.grains.count_where([&](const Vector3d& p) { return (p - scene.origin).head<2>().norm() < scene.bowl.rim_radius + 0.01; });
+    return o;
+  };
+  const Outcome a = run();
+  CHECK(a.frozen_settled >= 50);  // at rest in the bowl, far from the pusher above
+  CHECK(a.frozen_end < a.frozen_settled);  // the pusher woke those it came near
+  CHECK(a.moved_most > 0.01);  // and pushed them aside
+  CHECK(a.frozen_moved_most == 0.0);  // a frozen grain stays where it is
+  CHECK(a.inside == 60);
+  const Outcome b = run();
+  CHECK(a.end == b.end);  // freezing and waking follow from the state alone
 }
 
 TEST_CASE("butter comes off above its breaking force and not below", "[sim][materials]") {

@@ -104,6 +104,14 @@ struct Scoop {
     scene.far_direction = skills::horizontal(scene.rim.centre - stage.shoulder_in(stage.root_T_world));
     return skills::make_scoop<N>(stage.robot.chain, stage.held, scene, p);
   }
+  /// Grains at rest away from the tool and the arm are frozen until those come near
+  /// (grains.rest_speed > 0; Grains::freeze_at_rest).
+  void step(Stage& stage, Material& material) const {
+    if (!(stage.options.grains.rest_speed > 0)) return;
+    std::vector<Eigen::AlignedBox3d> movers = sim::piece_boxes(stage.tool_body);
+    for (const btCollisionObject* link : stage.robot_body->colliders()) movers.push_back(sim::bounding_box(link));
+    material.grains->freeze_at_rest(stage.world, movers);
+  }
   std::vector<Vector3d> material_positions(const Material& material) const { return material.grains->positions(); }
   sim::Metric verdict(const Stage& stage, const Material& material) const {
     const double top = stage.container->top;

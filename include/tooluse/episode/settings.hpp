@@ -124,6 +124,9 @@ inline const std::vector<EpisodeSetting>& episode_settings() {
     s.push_back(setting("grains.radius", "m", "of each grain", [](EpisodeOptions& o) -> double& { return o.grains.radius; }, 0.001, 0.1));
     s.push_back(setting("grains.mass", "kg", "of each grain", [](EpisodeOptions& o) -> double& { return o.grains.mass; }, 1e-6, 10.0));
     s.push_back(setting("grains.friction", "", "of each grain", [](EpisodeOptions& o) -> double& { return o.grains.friction; }, 0.0, 10.0));
+    s.push_back(setting("grains.rest_speed", "m/s", "grains slower than this, away from the tool, are frozen (0: never)", [](EpisodeOptions& o) -> double& { return o.grains.rest_speed; }, 0.0, 1.0));
+    s.push_back(setting("grains.rest_seconds", "s", "how long a grain rests before it is frozen", [](EpisodeOptions& o) -> double& { return o.grains.rest_seconds; }, 0.002, 10.0));
+    s.push_back(setting("grains.wake_margin", "m", "a frozen grain wakes when the tool or the arm comes this near", [](EpisodeOptions& o) -> double& { return o.grains.wake_margin; }, 0.0, 1.0));
     s.push_back(setting("grains.min_held", "count", "grains above the rim after the lift for a success", [](EpisodeOptions& o) -> int& { return o.min_grains_held; }, 1, 100000));
 
     s.push_back(setting("cut.above_height", "m", "above the material", [](EpisodeOptions& o) -> double& { return o.cut.above_height; }, 0.0, 2.0));

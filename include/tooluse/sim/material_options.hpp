@@ -30,6 +30,12 @@ struct GrainsOptions {
   double friction = 0.4;
   double rolling_friction = 0.0;  ///< > 0 adds three solver rows per contact; damping is cheaper
   double angular_damping = 0.2;
+  /// Grains at rest away from the tool are frozen (see Grains::freeze_at_rest): slower than this
+  /// (m/s, and the same at their surface from spinning) for `rest_seconds`, farther than
+  /// `wake_margin` from every moving body. 0: never.
+  double rest_speed = 0.0;
+  double rest_seconds = 0.25;
+  double wake_margin = 0.03;
 };
 
 struct BlockOptions {

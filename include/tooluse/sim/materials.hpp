@@ -6,8 +6,11 @@
 //     tool after the lift.
 //   A cuttable block: a lattice of spheres glued to their neighbours by breakable constraints.
 //     Success: the blade's plane splits it, no unbroken glue crossing it.
+#include <Eigen/Geometry>
+#include <algorithm>
 #include <functional>
 #include <numeric>
+#include <vector>
 
 #include "tooluse/sim/material_options.hpp"
 #include "tooluse/sim/world.hpp"
@@ -74,8 +77,51 @@ class Grains {
       bodies_.push_back(world.add_sphere("grain", options.radius, options.mass, T,
                                          {options.friction, options.rolling_friction}));
       bodies_.back()->setDamping(0.0, options.angular_damping);
+      bodies_.back()->setUserIndex(k);  // which grain a contact manifold's body is
+    }
+    still_seconds_.assign(bodies_.size(), 0.0);
+    frozen_.assign(bodies_.size(), false);
+  }
+
+  /// Grains that have rested for `rest_seconds` farther than `wake_margin` from every box in
+  /// `movers` (world frame: the tool's, the arm's) are frozen: made static until woken, so that
+  /// Bullet pairs them with nothing else static and solves no contact among them. A frozen grain
+  /// wakes when a mover's box comes within the margin, or when a body faster than `rest_speed`
+  /// touches it. Call before every physics step; does nothing when `rest_speed` is 0. Decisions
+  /// follow from the simulation's state alone, so a run stays deterministic.
+  void freeze_at_rest(World& world, const std::vector<Eigen::AlignedBox3d>& movers) {
+    if (!(options_.rest_speed > 0)) return;
+    const double reach = options_.wake_margin + options_.radius;
+    auto near_mover = [&](const Eigen::Vector3d& p) {
+      for (const auto& box : movers)
+        if (box.exteriorDistance(p) < reach) return true;
+      return false;
+    };
+    std::vector<std::size_t> to_wake;
+    btDispatcher& dispatcher = *world.bullet().getDispatcher();
+    for (int m = 0; m < dispatcher.getNumManifolds(); ++m) {
+      const btPersistentManifold* manifold = dispatcher.getManifoldByIndexInternal(m);
+      if (manifold->getNumContacts() == 0) continue;
+      const btCollisionObject* a = manifold->getBody0();
+      const btCollisionObject* b = manifold->getBody1();
+      for (const auto& [grain, other] : {std::pair{a, b}, std::pair{b, a}}) {
+        const std::size_t i = index_of(grain);
+        if (i < bodies_.size() && frozen_[i] && !other->isStaticObject() && moving(other)) to_wake.push_back(i);
+      }
+    }
+    for (const std::size_t i : to_wake)
+      if (frozen_[i]) wake(world, i);
+    for (std::size_t i = 0; i < bodies_.size(); ++i) {
+      const bool near = near_mover(to_eigen(bodies_[i]->getWorldTransform().getOrigin()));
+      if (frozen_[i]) {
+        if (near) wake(world, i);
+        continue;
+      }
+      still_seconds_[i] = near || moving(bodies_[i]) ? 0.0 : still_seconds_[i] + world.dt();
+      if (still_seconds_[i] >= options_.rest_seconds) freeze(world, i);
     }
   }
+  int frozen_count() const { return static_cast<int>(std::count(frozen_.begin(), frozen_.end(), true)); }
   int count() const { return static_cast<int>(bodies_.size()); }
   std::vector<Eigen::Vector3d> positions() const {
     std::vector<Eigen::Vector3d> out;
@@ -96,8 +142,47 @@ class Grains {
   const std::vector<btRigidBody*>& bodies() const { return bodies_; }
 
  private:
+  std::size_t index_of(const btCollisionObject* object) const {
+    const int k = object->getUserIndex();
+    return k >= 0 && static_cast<std::size_t>(k) < bodies_.size() && bodies_[static_cast<std::size_t>(k)] == object ? static_cast<std::size_t>(k)
+                                                                                                                    : bodies_.size();
+  }
+  bool moving(const btCollisionObject* object) const {
+    const btRigidBody* body = btRigidBody::upcast(object);
+    if (body == nullptr) return true;  // a robot link: it moves with the arm
+    return body->getLinearVelocity().length() > options_.rest_speed ||
+           body->getAngularVelocity().length() * options_.radius > options_.rest_speed;
+  }
+  // Out of the world and back in: Bullet sorts a body into static or dynamic when it is added.
+  void freeze(World& world, std::size_t i) {
+    btRigidBody* body = bodies_[i];
+    world.bullet().removeRigidBody(body);
+    body->setLinearVelocity(btVector3(0, 0, 0));
+    body->setAngularVelocity(btVector3(0, 0, 0));
+    body->setMassProps(0.0, btVector3(0, 0, 0));
+    body->setCollisionFlags(body->getCollisionFlags() | btCollisionObject::CF_STATIC_OBJECT);
+    body->updateInertiaTensor();
+    world.bullet().addRigidBody(body);
+    frozen_[i] = true;
+  }
+  void wake(World& world, std::size_t i) {
+    btRigidBody* body = bodies_[i];
+    world.bullet().removeRigidBody(body);
+    btVector3 inertia(0, 0, 0);
+    body->getCollisionShape()->calculateLocalInertia(options_.mass, inertia);
+    body->setCollisionFlags(body->getCollisionFlags() & ~btCollisionObject::CF_STATIC_OBJECT);
+    body->setMassProps(options_.mass, inertia);
+    body->updateInertiaTensor();
+    world.bullet().addRigidBody(body);
+    body->forceActivationState(DISABLE_DEACTIVATION);
+    frozen_[i] = false;
+    still_seconds_[i] = 0.0;
+  }
+
   GrainsOptions options_;
   std::vector<btRigidBody*> bodies_;
+  std::vector<double> still_seconds_;
+  std::vector<bool> frozen_;
 };
 
 class CuttableBlock {

@@ -38,6 +38,25 @@ inline Eigen::Isometry3d to_eigen(const btTransform& T) {
   out.translation() = to_eigen(T.getOrigin());
   return out;
 }
+/// An object's axis-aligned bounding box in the world, as Bullet's broadphase sees it.
+inline Eigen::AlignedBox3d bounding_box(const btCollisionObject* object) {
+  btVector3 lo, hi;
+  object->getCollisionShape()->getAabb(object->getWorldTransform(), lo, hi);
+  return {to_eigen(lo), to_eigen(hi)};
+}
+/// The world boxes of an object's pieces: one per child of a compound (a long tool's box would
+/// take in everything around its head), else its bounding box.
+inline std::vector<Eigen::AlignedBox3d> piece_boxes(const btCollisionObject* object) {
+  const auto* compound = dynamic_cast<const btCompoundShape*>(object->getCollisionShape());
+  if (compound == nullptr) return {bounding_box(object)};
+  std::vector<Eigen::AlignedBox3d> boxes;
+  for (int i = 0; i < compound->getNumChildShapes(); ++i) {
+    btVector3 lo, hi;
+    compound->getChildShape(i)->getAabb(object->getWorldTransform() * compound->getChildTransform(i), lo, hi);
+    boxes.emplace_back(to_eigen(lo), to_eigen(hi));
+  }
+  return boxes;
+}
 
 struct WorldOptions {
   /// s per physics step. 500 Hz keeps the materials stable (1 g butter, 8 mm grains) and a scrape
