@@ -22,6 +22,7 @@ struct Scoop {
   struct Material {
     std::optional<sim::Grains> grains;
     std::optional<double> contents_depth;  ///< the material's level below the rim, seen from the head
+    std::vector<Eigen::AlignedBox3d> movers;  ///< the tool's pieces and the arm's links, refilled each step
   };
   using Parameters = ScoopParameters;
   Parameters settings{};
@@ -108,9 +109,9 @@ struct Scoop {
   /// (grains.rest_speed > 0; Grains::freeze_at_rest).
   void step(Stage& stage, Material& material) const {
     if (!(stage.options.grains.rest_speed > 0)) return;
-    std::vector<Eigen::AlignedBox3d> movers = sim::piece_boxes(stage.tool_body);
-    for (const btCollisionObject* link : stage.robot_body->colliders()) movers.push_back(sim::bounding_box(link));
-    material.grains->freeze_at_rest(stage.world, movers);
+    material.movers = sim::piece_boxes(stage.tool_body);
+    for (const btCollisionObject* link : stage.robot_body->colliders()) material.movers.push_back(sim::bounding_box(link));
+    material.grains->freeze_at_rest(stage.world, material.movers);
   }
   std::vector<Vector3d> material_positions(const Material& material) const { return material.grains->positions(); }
   sim::Metric verdict(const Stage& stage, const Material& material) const {

@@ -97,7 +97,7 @@ class Grains {
         if (box.exteriorDistance(p) < reach) return true;
       return false;
     };
-    std::vector<std::size_t> to_wake;
+    to_wake_.clear();
     btDispatcher& dispatcher = *world.bullet().getDispatcher();
     for (int m = 0; m < dispatcher.getNumManifolds(); ++m) {
       const btPersistentManifold* manifold = dispatcher.getManifoldByIndexInternal(m);
@@ -106,10 +106,10 @@ class Grains {
       const btCollisionObject* b = manifold->getBody1();
       for (const auto& [grain, other] : {std::pair{a, b}, std::pair{b, a}}) {
         const std::size_t i = index_of(grain);
-        if (i < bodies_.size() && frozen_[i] && !other->isStaticObject() && moving(other)) to_wake.push_back(i);
+        if (i < bodies_.size() && frozen_[i] && !other->isStaticObject() && moving(other)) to_wake_.push_back(i);
       }
     }
-    for (const std::size_t i : to_wake)
+    for (const std::size_t i : to_wake_)
       if (frozen_[i]) wake(world, i);
     for (std::size_t i = 0; i < bodies_.size(); ++i) {
       const bool near = near_mover(to_eigen(bodies_[i]->getWorldTransform().getOrigin()));
@@ -183,6 +183,7 @@ class Grains {
   std::vector<btRigidBody*> bodies_;
   std::vector<double> still_seconds_;
   std::vector<bool> frozen_;
+  std::vector<std::size_t> to_wake_;  // kept between steps: no allocation once warm
 };
 
 class CuttableBlock {
