@@ -59,6 +59,39 @@ TEST_CASE("analytic superellipsoid residual matches central differences", "[supe
   }
 }
 
+TEST_CASE("analytic superparaboloid residual matches the shape's distance and its Jet derivatives", "[superquadric][residuals]") {
+  tooluse::Rng rng(33);
+  sq::SuperparaboloidAnalyticResidual analytic;
+  sq::detail::JetShapeResidual<sq::SuperparaboloidModel> jet;
+  int below_apex = 0, in_between = 0, above_rim = 0;
+  for (int trial = 0; trial < 20; ++trial) {
+    double shape[5] = {rng.uniform(0.2, 2.0), rng.uniform(0.2, 2.0), rng.uniform(0.2, 2.0), rng.uniform(0.1, 1.9),
+                       rng.uniform(0.1, 1.9)};
+    tooluse::Points3 points = random_points(rng, 300, 1.0);  // more than one block of the batch
+    points.row(2).array() += 0.5 * shape[2];
+    Eigen::VectorXd r, r_jet;
+    sq::BatchJacobians<5> J, J_jet;
+    analytic.evaluate(shape, points, r, &J);
+    jet.evaluate(shape, points, r_jet, &J_jet);
+    Eigen::VectorXd r_only;
+    analytic.evaluate(shape, points, r_only, nullptr);
+    for (Eigen::Index i = 0; i < points.cols(); ++i) {
+      const double z = points(2, i);
+      below_apex += z <= 0.0;
+      in_between += z > 0.0 && z <= shape[2];
+      above_rim += z > shape[2];
+      const double truth = sq::SuperparaboloidModel::make(shape).radial_distance(Vector3d(points.col(i)));
+      CHECK(r(i) == Approx(truth).epsilon(1e-10).margin(1e-12));
+      CHECK(r_only(i) == r(i));
+      for (int k = 0; k < 5; ++k) CHECK(J.J_r_shape(k, i) == Approx(J_jet.J_r_shape(k, i)).epsilon(1e-8).margin(1e-10));
+      for (int k = 0; k < 3; ++k) CHECK(J.J_r_p(k, i) == Approx(J_jet.J_r_p(k, i)).epsilon(1e-8).margin(1e-10));
+    }
+  }
+  CHECK(below_apex > 100);  // every branch of the distance is exercised
+  CHECK(in_between > 100);
+  CHECK(above_rim > 100);
+}
+
 TEST_CASE("Jet residuals of deformed models agree with central differences", "[superquadric][residuals]") {
   tooluse::Rng rng(4);
   sq::detail::JetShapeResidual<sq::TaperedSuperellipsoidModel> tapered;

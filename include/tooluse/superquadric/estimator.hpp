@@ -146,9 +146,12 @@ class Estimator {
     const double log_norm = -1.5 * std::log(2.0 * std::numbers::pi * sigma2) + std::log(1.0 - outlier_ratio);
     log_in_ = log_norm - 0.5 / sigma2 * residuals_.array().square();
     log_out_ = std::log(outlier_ratio) + log_outlier_density.array();
-    // log(exp(a) + exp(b)) = max + log(1 + exp(-|a - b|))
-    log_total_ = log_in_.max(log_out_) + (1.0 + (-(log_in_ - log_out_).abs()).exp()).log();
-    weights_ = (log_in_ - log_total_).exp().matrix();
+    // log(exp(a) + exp(b)) = max + log(1 + t), t = exp(-|a - b|); the posterior exp(a - total) is
+    // 1/(1 + t) or t/(1 + t) from the same t.
+    t_ = (-(log_in_ - log_out_).abs()).exp();
+    log_total_ = log_in_.max(log_out_) + (1.0 + t_).log();
+    weights_ = (log_in_ >= log_out_).select(Eigen::ArrayXd::Ones(t_.size()), t_).matrix();
+    weights_.array() /= 1.0 + t_;
     return -log_total_.sum();
   }
 
@@ -213,7 +216,7 @@ class Estimator {
   Points3 shape_points_, trial_points_;
   Eigen::Matrix<double, N, Eigen::Dynamic> full_, weighted_;
   Eigen::VectorXd residuals_, trial_, weights_;
-  Eigen::ArrayXd log_in_, log_out_, log_total_;
+  Eigen::ArrayXd log_in_, log_out_, log_total_, t_;
 };
 
 }  // namespace tooluse::superquadric

@@ -67,6 +67,10 @@ template <>
 struct ResidualFor<SuperellipsoidModel> {
   using type = SuperellipsoidAnalyticResidual;
 };
+template <>
+struct ResidualFor<SuperparaboloidModel> {
+  using type = SuperparaboloidAnalyticResidual;
+};
 
 /// A deterministic subsample of at most `count` columns (partial Fisher-Yates with a fixed seed).
 inline Points3 subsample(const Eigen::Ref<const Points3>& points, Eigen::Index count, std::uint64_t seed) {
@@ -112,22 +116,27 @@ inline RobustFrame robust_frame(const Eigen::Ref<const Points3>& points) {
   const Eigen::Index n = points.cols();
   // Geometric median (Weiszfeld): robust like the coordinate-wise median, and unlike it,
   // moves with the cloud under rotations.
+  // On one contiguous array per coordinate, so that the distances vectorise.
+  const Eigen::MatrixX3d by_axis = points.transpose();
+  const auto distances_to = [&](const Eigen::Vector3d& c) {
+    return ((by_axis.col(0).array() - c.x()).square() + (by_axis.col(1).array() - c.y()).square() +
+            (by_axis.col(2).array() - c.z()).square()).sqrt();
+  };
+  // Stops once a step is below 1e-7 of the mean distance: the centre only picks the core.
   Eigen::Vector3d centre = points.rowwise().mean();
+  Eigen::ArrayXd inverse_distance(n);
+  double tolerance = 0.0;
   for (int it = 0; it < 50; ++it) {
-    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-    double weight = 0.0;
-    for (Eigen::Index i = 0; i < n; ++i) {
-      const double w = 1.0 / std::max((points.col(i) - centre).norm(), 1e-12);
-      sum += w * points.col(i);
-      weight += w;
-    }
-    const Eigen::Vector3d next = sum / weight;
-    const bool done = (next - centre).norm() <= 1e-9 * (points.col(0) - centre).norm();
+    const Eigen::ArrayXd distance_now = distances_to(centre);
+    if (it == 0) tolerance = 1e-7 * distance_now.mean();
+    inverse_distance = distance_now.max(1e-12).inverse();
+    const Eigen::Vector3d next = by_axis.transpose() * inverse_distance.matrix() / inverse_distance.sum();
+    const bool done = (next - centre).norm() <= tolerance;
     centre = next;
     if (done) break;
   }
-  std::vector<double> distance(static_cast<std::size_t>(n));
-  for (Eigen::Index i = 0; i < n; ++i) distance[static_cast<std::size_t>(i)] = (points.col(i) - centre).norm();
+  const Eigen::ArrayXd distance_to_centre = distances_to(centre);
+  std::vector<double> distance(distance_to_centre.data(), distance_to_centre.data() + n);
   const double cut = 2.5 * median(distance);
   std::vector<Eigen::Index> kept;
   for (Eigen::Index i = 0; i < n; ++i)
@@ -593,16 +602,23 @@ inline void residual_statistics(const Eigen::Ref<const Points3>& cloud, const Su
   double sum2 = 0.0, sum_abs = 0.0;
   Eigen::Index inliers = 0;
   const double gate = sigma > 0.0 ? 3.0 * sigma : 0.05 * extent;
-  visit(model, [&](const auto& posed) {
-    for (Eigen::Index i = 0; i < cloud.cols(); ++i) {
-      const double r = posed.radial_distance(cloud.col(i));
-      if (std::abs(r) <= gate) {
-        ++inliers;
-        sum2 += r * r;
-        sum_abs += std::abs(r);
-      }
+  Eigen::VectorXd radial(cloud.cols());
+  if (model.kind == ModelKind::superellipsoid) {  // the vectorised residual
+    const Points3 shape_points = model.world_T_shape.inverse() * cloud;
+    const double shape[5] = {model.scale.x(), model.scale.y(), model.scale.z(), model.e1, model.e2};
+    SuperellipsoidAnalyticResidual().evaluate(shape, shape_points, radial, nullptr);
+  } else {
+    visit(model, [&](const auto& posed) {
+      for (Eigen::Index i = 0; i < cloud.cols(); ++i) radial(i) = posed.radial_distance(cloud.col(i));
+    });
+  }
+  for (const double r : radial) {
+    if (std::abs(r) <= gate) {
+      ++inliers;
+      sum2 += r * r;
+      sum_abs += std::abs(r);
     }
-  });
+  }
   out.inlier_ratio = static_cast<double>(inliers) / static_cast<double>(cloud.cols());
   out.rms_radial = inliers > 0 ? std::sqrt(sum2 / static_cast<double>(inliers)) : 0.0;
   out.mean_abs_radial = inliers > 0 ? sum_abs / static_cast<double>(inliers) : 0.0;

@@ -5,8 +5,10 @@
 // Two ways in:
 //  - Ceres-style functors (`RadialResidual<Model>`), templated on the scalar, usable with
 //    ceres::AutoDiffCostFunction or any other autodiff type;
-//  - the analytic superellipsoid residual with its gradient, the fast path of the native solver.
+//  - the analytic superellipsoid and superparaboloid residuals with their gradients, batched and
+//    vectorised: the fast path of the native solver (the deformed models use Jets).
 #include <Eigen/Core>
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <string_view>
@@ -152,18 +154,45 @@ struct BatchJacobians {
   Eigen::Matrix3Xd J_r_p;
 };
 
-/// The analytic superellipsoid residual over Eigen arrays (vectorised log/exp).
+/// Sizes the outputs, then hands `evaluate_block(points, residuals, first column)` the points in
+/// blocks of `block` columns, so that a block's temporaries stay in the first-level cache.
+template <int K, class EvaluateBlock>
+void in_blocks(Eigen::Index block, const Eigen::Ref<const Eigen::Matrix3Xd>& points, Eigen::VectorXd& residual,
+               BatchJacobians<K>* jacobians, EvaluateBlock&& evaluate_block) {
+  const Eigen::Index n = points.cols();
+  residual.resize(n);
+  if (jacobians != nullptr) {
+    jacobians->J_r_p.resize(3, n);
+    jacobians->J_r_shape.resize(K, n);
+  }
+  for (Eigen::Index first = 0; first < n; first += block) {
+    const Eigen::Index count = std::min(block, n - first);
+    evaluate_block(points.middleCols(first, count), residual.segment(first, count), first);
+  }
+}
+
+/// The analytic superellipsoid residual over Eigen arrays (vectorised log/exp), in blocks of points
+/// whose temporaries live on the stack and in the first-level cache.
 class SuperellipsoidAnalyticResidual {
+  static constexpr Eigen::Index kBlock = 128;
+  using Array = Eigen::Array<double, Eigen::Dynamic, 1, 0, kBlock, 1>;  // on the stack, never allocated
+
  public:
   static constexpr int kShapeParameters = 5;
 
   void evaluate(const double* shape, const Eigen::Ref<const Eigen::Matrix3Xd>& points, Eigen::VectorXd& residual,
                 BatchJacobians<5>* jacobians) {
-    using Array = Eigen::ArrayXd;
+    in_blocks(kBlock, points, residual, jacobians, [&](const auto& block, auto r, Eigen::Index first) {
+      evaluate_block(shape, block, r, jacobians, first);
+    });
+  }
+
+ private:
+  void evaluate_block(const double* shape, const Eigen::Ref<const Eigen::Matrix3Xd>& points,
+                      Eigen::Ref<Eigen::VectorXd> residual, BatchJacobians<5>* jacobians, Eigen::Index first) {
     const Eigen::Index n = points.cols();
     const double a1 = shape[0], a2 = shape[1], a3 = shape[2], e1 = shape[3], e2 = shape[4];
     constexpr double eps2 = kSmoothEpsilon * kSmoothEpsilon;
-    resize(n);
     x2_ = points.row(0).transpose().array().square() + eps2;
     y2_ = points.row(1).transpose().array().square() + eps2;
     z2_ = points.row(2).transpose().array().square() + eps2;
@@ -192,10 +221,8 @@ class SuperellipsoidAnalyticResidual {
     // r = |p| (1 - g), g = F^(-e1/2): dr = (1 - g) d|p| + |p| g (e1 dlogF + logF de1) / 2.
     k_ = 0.5 * norm_ * g_;
     radial_ = (norm_ > 0.0).select((1.0 - g_) / norm_, Array::Zero(n));
-    auto& J_p = jacobians->J_r_p;
-    auto& J_s = jacobians->J_r_shape;
-    J_p.resize(3, n);
-    J_s.resize(5, n);
+    auto J_p = jacobians->J_r_p.middleCols(first, n);
+    auto J_s = jacobians->J_r_shape.middleCols(first, n);
     const Array px = points.row(0).transpose().array(), py = points.row(1).transpose().array(),
                 pz = points.row(2).transpose().array();
     J_p.row(0) = (px * (radial_ + 2.0 * k_ * alpha_ * mu_ / x2_)).transpose();
@@ -208,14 +235,84 @@ class SuperellipsoidAnalyticResidual {
     J_s.row(4) = (k_ * alpha_ * (log_a_ - (mu_ * pu_ + nu_ * pv_))).transpose();
   }
 
- private:
-  void resize(Eigen::Index n) {
-    for (Eigen::ArrayXd* a : {&x2_, &y2_, &z2_, &pu_, &pv_, &qw_, &t_, &log_a_, &big_, &small_, &mu_, &nu_, &qa_,
-                              &log_f_, &alpha_, &beta_, &g_, &norm_, &k_, &radial_})
-      a->resize(n);
+  Array x2_, y2_, z2_, pu_, pv_, qw_, t_, log_a_, big_, small_, mu_, nu_, qa_, log_f_, alpha_, beta_, g_, norm_, k_,
+      radial_;
+};
+
+/// The analytic superparaboloid residual (Superparaboloid::radial_distance with its gradient) over
+/// Eigen arrays, in stack-sized blocks like the superellipsoid's. Its branches (below the apex
+/// height, above the rim) are selects, so every point runs the same vectorised code.
+class SuperparaboloidAnalyticResidual {
+  static constexpr Eigen::Index kBlock = 128;
+  using Array = Eigen::Array<double, Eigen::Dynamic, 1, 0, kBlock, 1>;
+  using Mask = Eigen::Array<bool, Eigen::Dynamic, 1, 0, kBlock, 1>;
+
+ public:
+  static constexpr int kShapeParameters = 5;
+
+  void evaluate(const double* shape, const Eigen::Ref<const Eigen::Matrix3Xd>& points, Eigen::VectorXd& residual,
+                BatchJacobians<5>* jacobians) const {
+    in_blocks(kBlock, points, residual, jacobians, [&](const auto& block, auto r, Eigen::Index first) {
+      evaluate_block(shape, block, r, jacobians, first);
+    });
   }
-  Eigen::ArrayXd x2_, y2_, z2_, pu_, pv_, qw_, t_, log_a_, big_, small_, mu_, nu_, qa_, log_f_, alpha_, beta_, g_,
-      norm_, k_, radial_;
+
+ private:
+  static void evaluate_block(const double* shape, const Eigen::Ref<const Eigen::Matrix3Xd>& points,
+                             Eigen::Ref<Eigen::VectorXd> residual, BatchJacobians<5>* jacobians, Eigen::Index first) {
+    const Eigen::Index n = points.cols();
+    const double a1 = shape[0], a2 = shape[1], a3 = shape[2], e1 = shape[3], e2 = shape[4];
+    const double log_a3 = std::log(a3);
+    constexpr double eps2 = kSmoothEpsilon * kSmoothEpsilon;
+    const Array px = points.row(0).transpose().array(), py = points.row(1).transpose().array(),
+                pz = points.row(2).transpose().array();
+    const Array x2 = px.square() + eps2, y2 = py.square() + eps2;
+    const Array u = (x2.log() - 2.0 * std::log(a1)) / e2, v = (y2.log() - 2.0 * std::log(a2)) / e2;
+    // L = log of the superelliptic term = lse(u, v); mu = exp(u - L), nu = 1 - mu.
+    const Array t = (-(u - v).abs()).exp();
+    const Array L = u.max(v) + (1.0 + t).log();
+    const Array big = (1.0 + t).inverse(), small = t * big;
+    const Mask u_larger = u >= v;
+    const Array mu = u_larger.select(big, small), nu = u_larger.select(small, big);
+    const Array H = ((e2 / e1) * L).exp();  // the surface height over a3
+    const Array d_v = a3 * H - pz;
+    const Array planar = (px.square() + py.square() + eps2).sqrt();
+    const Mask above_apex = pz > 0.0, above_rim = pz > a3;
+    const Array log_height = above_apex.select(pz, Array::Ones(n)).log() - log_a3;  // log(z/a3) where z > 0
+    const Array R = (0.5 * e1 * log_height - 0.5 * e2 * L).exp();  // the surface's rho at z over the point's
+    const Array d_h = planar * (1.0 - R);
+    const Array s = (d_h.square() + eps2).sqrt(), q = (d_v.square() + d_h.square() + eps2).sqrt();
+    const Array d_inner = above_apex.select(d_v * s / q, d_v);
+    const Array over = pz - a3;
+    const Array hyp = (d_inner.square() + over.square()).sqrt();
+    const Array sign = (d_inner < 0.0).select(Array::Constant(n, -1.0), Array::Ones(n));
+    residual = above_rim.select(sign * hyp, d_inner).matrix();
+    if (jacobians == nullptr) return;
+    // d = d_v s/q: dd/dd_v = (s/q)^3, dd/dd_h = d_v^3 d_h/(s q^3). Above the rim d' = sign hyp:
+    // dd' = |d|/hyp dd + sign over/hyp dover.
+    const Array q3 = q * q * q;
+    const Array c_v = above_apex.select(s * s * s / q3, Array::Ones(n));
+    const Array c_h = above_apex.select(d_v * d_v * d_v * d_h / (s * q3), Array::Zero(n));
+    const Array c_d = above_rim.select(d_inner.abs() / hyp, Array::Ones(n));
+    const Array c_over = above_rim.select(sign * over / hyp, Array::Zero(n));
+    const Array P = c_d * c_v, Q = c_d * c_h;
+    // Derivatives of L, and of d_v = a3 H - z and d_h = planar (1 - R) through it.
+    const Array L_x = 2.0 / e2 * mu * px / x2, L_y = 2.0 / e2 * nu * py / y2;
+    const Array L_a1 = -2.0 / (a1 * e2) * mu, L_a2 = -2.0 / (a2 * e2) * nu;
+    const Array L_e2 = -(mu * u + nu * v) / e2;
+    const Array G = a3 * H * (e2 / e1);  // dd_v/dL
+    const Array K = 0.5 * e2 * planar * R;  // dd_h/dL
+    auto J_p = jacobians->J_r_p.middleCols(first, n);
+    auto J_s = jacobians->J_r_shape.middleCols(first, n);
+    J_p.row(0) = (P * G * L_x + Q * ((1.0 - R) * px / planar + K * L_x)).transpose();
+    J_p.row(1) = (P * G * L_y + Q * ((1.0 - R) * py / planar + K * L_y)).transpose();
+    J_p.row(2) = (-P - Q * (0.5 * e1) * planar * R / above_apex.select(pz, Array::Ones(n)) + c_over).transpose();
+    J_s.row(0) = ((P * G + Q * K) * L_a1).transpose();
+    J_s.row(1) = ((P * G + Q * K) * L_a2).transpose();
+    J_s.row(2) = (P * H + Q * (0.5 * e1 / a3) * planar * R - c_over).transpose();
+    J_s.row(3) = (-P * a3 * H * (e2 / (e1 * e1)) * L - Q * 0.5 * planar * R * log_height).transpose();
+    J_s.row(4) = (P * (a3 * H / e1 * L + G * L_e2) + Q * planar * R * (0.5 * L + 0.5 * e2 * L_e2)).transpose();
+  }
 };
 
 }  // namespace tooluse::superquadric
