@@ -115,8 +115,8 @@ struct RobustFrame {
 inline RobustFrame robust_frame(const Eigen::Ref<const Points3>& points) {
   const Eigen::Index n = points.cols();
   // Geometric median (Weiszfeld): robust like the coordinate-wise median, and unlike it,
-  // moves with the cloud under rotations.
-  // On one contiguous array per coordinate, so that the distances vectorise.
+  // moves with the cloud under rotations. One contiguous array per coordinate, so that the
+  // distances vectorise.
   const Eigen::MatrixX3d by_axis = points.transpose();
   const auto distances_to = [&](const Eigen::Vector3d& c) {
     return ((by_axis.col(0).array() - c.x()).square() + (by_axis.col(1).array() - c.y()).square() +
