@@ -109,7 +109,8 @@ struct Scoop {
   /// (grains.rest_speed > 0; Grains::freeze_at_rest).
   void step(Stage& stage, Material& material) const {
     if (!(stage.options.grains.rest_speed > 0)) return;
-    material.movers = sim::piece_boxes(stage.tool_body);
+    material.movers.clear();
+    sim::append_piece_boxes(stage.tool_body, material.movers);
     for (const btCollisionObject* link : stage.robot_body->colliders()) material.movers.push_back(sim::bounding_box(link));
     material.grains->freeze_at_rest(stage.world, material.movers);
   }

@@ -44,18 +44,20 @@ inline Eigen::AlignedBox3d bounding_box(const btCollisionObject* object) {
   object->getCollisionShape()->getAabb(object->getWorldTransform(), lo, hi);
   return {to_eigen(lo), to_eigen(hi)};
 }
-/// The world boxes of an object's pieces: one per child of a compound (a long tool's box would
-/// take in everything around its head), else its bounding box.
-inline std::vector<Eigen::AlignedBox3d> piece_boxes(const btCollisionObject* object) {
+/// Appends the world boxes of an object's pieces to `boxes`: one per child of a compound (a long
+/// tool's box would take in everything around its head), else its bounding box. Appending lets a
+/// caller reuse one vector every step.
+inline void append_piece_boxes(const btCollisionObject* object, std::vector<Eigen::AlignedBox3d>& boxes) {
   const auto* compound = dynamic_cast<const btCompoundShape*>(object->getCollisionShape());
-  if (compound == nullptr) return {bounding_box(object)};
-  std::vector<Eigen::AlignedBox3d> boxes;
+  if (compound == nullptr) {
+    boxes.push_back(bounding_box(object));
+    return;
+  }
   for (int i = 0; i < compound->getNumChildShapes(); ++i) {
     btVector3 lo, hi;
     compound->getChildShape(i)->getAabb(object->getWorldTransform() * compound->getChildTransform(i), lo, hi);
     boxes.emplace_back(to_eigen(lo), to_eigen(hi));
   }
-  return boxes;
 }
 
 struct WorldOptions {

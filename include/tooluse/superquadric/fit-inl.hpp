@@ -124,18 +124,16 @@ inline RobustFrame robust_frame(const Eigen::Ref<const Points3>& points) {
   };
   // Stops once a step is below 1e-7 of the mean distance: the centre only picks the core.
   Eigen::Vector3d centre = points.rowwise().mean();
-  Eigen::ArrayXd inverse_distance(n);
-  double tolerance = 0.0;
+  Eigen::ArrayXd distance_to_centre = distances_to(centre);
+  const double tolerance = 1e-7 * distance_to_centre.mean();
   for (int it = 0; it < 50; ++it) {
-    const Eigen::ArrayXd distance_now = distances_to(centre);
-    if (it == 0) tolerance = 1e-7 * distance_now.mean();
-    inverse_distance = distance_now.max(1e-12).inverse();
-    const Eigen::Vector3d next = by_axis.transpose() * inverse_distance.matrix() / inverse_distance.sum();
+    distance_to_centre = distance_to_centre.max(1e-12).inverse();  // Weiszfeld's weights, in place
+    const Eigen::Vector3d next = by_axis.transpose() * distance_to_centre.matrix() / distance_to_centre.sum();
     const bool done = (next - centre).norm() <= tolerance;
     centre = next;
+    distance_to_centre = distances_to(centre);
     if (done) break;
   }
-  const Eigen::ArrayXd distance_to_centre = distances_to(centre);
   std::vector<double> distance(distance_to_centre.data(), distance_to_centre.data() + n);
   const double cut = 2.5 * median(distance);
   std::vector<Eigen::Index> kept;
