@@ -22,6 +22,14 @@ struct ReportArguments {
   bool reasons = false;  ///< also list every trial that did not succeed, with its reason
 };
 
+struct PerceptionEvalArguments {
+  std::string containers = "gen:all:0-33", out;
+  std::vector<std::string> settings;  ///< NAME=VALUE
+  int seeds = 3;
+  int jobs = 1;
+};
+
+int run_perception_eval_command(const PerceptionEvalArguments& arguments);
 int run_episode_command(const RunArguments& arguments);
 int run_trials_command(const TrialsArguments& arguments);
 int run_report_command(const ReportArguments& arguments);

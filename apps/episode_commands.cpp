@@ -10,12 +10,17 @@
 #include <map>
 #include <optional>
 #include <set>
+#include <atomic>
+#include <thread>
 
 #include "commands.hpp"
+#include "tooluse/core/statistics.hpp"
+#include "tooluse/geometry/corpus.hpp"
 #include "tooluse/geometry/kitchen.hpp"
 #include "tooluse/geometry/mesh_io.hpp"
 #include "tooluse/episode/episode.hpp"
 #include "tooluse/episode/json.hpp"
+#include "tooluse/episode/perception_check.hpp"
 #include "tooluse/episode/picture.hpp"
 #include "tooluse/io/plot.hpp"
 #include "tooluse/perception/cloud_io.hpp"
@@ -49,16 +54,17 @@ std::string bundled_names(bool tool) {
   return s;
 }
 
-/// A bundled procedural object by name, or a mesh file (STL, OBJ, PLY, DAE; metres).
+/// A bundled procedural object by name, a generated one (gen:KIND:INDEX), or a mesh file (STL,
+/// OBJ, PLY, DAE; metres).
 ep::EpisodeObject episode_object(const std::string& source, bool tool, const std::string& cloud) {
   ep::EpisodeObject o;
   const std::vector<std::string> names = tool ? tooluse::kitchen_tool_names() : tooluse::kitchen_container_names();
-  if (std::find(names.begin(), names.end(), source) != names.end()) {
+  if (std::find(names.begin(), names.end(), source) != names.end() || tooluse::parse_corpus_name(source)) {
     o = tool ? ep::kitchen_tool_object(source) : ep::kitchen_container_object(source);
   } else {
     if (!fs::exists(source))
       throw tooluse::Error(std::string(tool ? "tool" : "container") + " '" + source + "' is neither a file nor a bundled " +
-                           (tool ? "tool" : "container") + " (" + bundled_names(tool) + ")");
+                           (tool ? "tool" : "container") + " (" + bundled_names(tool) + ") nor a generated one (gen:KIND:INDEX)");
     o.name = object_name(source);
     o.mesh = tooluse::load_mesh(source);
   }
@@ -66,14 +72,34 @@ ep::EpisodeObject episode_object(const std::string& source, bool tool, const std
   return o;
 }
 
-/// "a,b,c": each item a mesh file, a folder of mesh files (sorted), a bundled name, or `kitchen`
-/// for every bundled object of the kind.
+/// gen:KIND:A-B as the names gen:KIND:A … gen:KIND:B, every kind of the role for KIND `all`.
+std::vector<std::string> expand_generated(const std::string& item, bool tool) {
+  const auto colon = item.find(':', 4), dash = item.find('-', colon == std::string::npos ? 0 : colon);
+  if (colon == std::string::npos || dash == std::string::npos) return {item};
+  const std::string kind = item.substr(4, colon - 4);
+  const tooluse::CorpusName first = *tooluse::parse_corpus_name(item.substr(0, dash)), last = *tooluse::parse_corpus_name("gen:" + kind + ":" + item.substr(dash + 1));
+  if (last.index < first.index || last.index - first.index >= 100000) throw tooluse::Error("the range of '" + item + "' is empty or too long");
+  const std::vector<std::string> kinds = kind == "all" ? (tool ? tooluse::corpus_tool_kinds() : tooluse::corpus_container_kinds()) : std::vector<std::string>{kind};
+  std::vector<std::string> out;
+  for (const auto& k : kinds)
+    for (std::uint64_t i = first.index; i <= last.index; ++i) out.push_back(tooluse::CorpusName{k, i}.str());
+  return out;
+}
+
+/// "a,b,c": each item a mesh file, a folder of mesh files (sorted), a bundled name, `kitchen` for
+/// every bundled object of the kind, or generated objects (gen:KIND:INDEX, gen:KIND:A-B, gen:all:A-B).
 std::vector<std::string> expand_sources(const std::string& list, bool tool) {
   std::vector<std::string> out;
   std::stringstream ss(list);
   for (std::string item; std::getline(ss, item, ',');) {
     if (item.empty()) continue;
-    if (item == "kitchen") {
+    if (item.rfind("gen:", 0) == 0) {
+      for (auto& name : expand_generated(item, tool)) {
+        const tooluse::CorpusName n = *tooluse::parse_corpus_name(name);
+        (void)(tool ? tooluse::corpus_tool(n).shape.object.name : tooluse::corpus_container(n).shape.object.name);  // an unknown kind fails here, not mid-sweep
+        out.push_back(std::move(name));
+      }
+    } else if (item == "kitchen") {
       const auto names = tool ? tooluse::kitchen_tool_names() : tooluse::kitchen_container_names();
       out.insert(out.end(), names.begin(), names.end());
     } else if (fs::is_directory(item)) {
@@ -385,6 +411,129 @@ int run_report_command(const ReportArguments& a) {
       for (const auto& f : failures[task]) std::printf("- %s\n", f.c_str());
       std::printf("\n");
     }
+  }
+  return 0;
+}
+
+namespace {
+
+/// A container whose truth is known: a bundled or a generated one.
+std::pair<ep::EpisodeObject, tooluse::ContainerTruth> container_with_truth(const std::string& name) {
+  if (const auto gen = tooluse::parse_corpus_name(name)) {
+    tooluse::GeneratedContainer g = tooluse::corpus_container(*gen);
+    return {{name, g.shape.object.mesh(), std::nullopt, std::move(g.scanned)}, g.shape.truth};
+  }
+  const std::vector<std::string> names = tooluse::kitchen_container_names();
+  if (std::find(names.begin(), names.end(), name) == names.end())
+    throw tooluse::Error("'" + name + "' has no known truth: eval-perception takes bundled containers and generated ones (gen:KIND:A-B)");
+  return {ep::kitchen_container_object(name), tooluse::kitchen_container(name).truth};
+}
+
+nlohmann::json check_json(const ep::ContainerPerceptionCheck& c) {
+  nlohmann::json j{{"container", c.container}, {"seed", c.seed}, {"perceived", c.perceived}, {"within", c.within()}};
+  if (!c.perceived) {
+    j["error"] = c.error;
+    return j;
+  }
+  j["opening_error_deg"] = c.opening_error_deg;
+  j["rim_centre_error"] = c.rim_centre_error;
+  j["rim_radius_error"] = c.rim_radius_error;
+  j["depth_error"] = c.depth_error;
+  j["true_depth"] = c.true_depth;
+  j["bottom_seen"] = c.bottom_seen;
+  if (!c.bottom_seen) j["depth_bound"] = c.depth_bound;
+  j["warnings"] = c.warnings;
+  return j;
+}
+
+std::string kind_of(const std::string& name) {
+  const auto gen = tooluse::parse_corpus_name(name);
+  return gen ? gen->kind : "bundled";
+}
+
+/// One Markdown row: the share within tolerance and the error distribution of `checks`.
+std::string summary_row(const std::string& label, const std::vector<const ep::ContainerPerceptionCheck*>& checks) {
+  std::vector<double> opening, centre, depth;
+  int perceived = 0, within = 0, hidden = 0, bounded = 0;
+  for (const auto* c : checks) {
+    if (!c->perceived) continue;
+    ++perceived;
+    within += c->within();
+    opening.push_back(c->opening_error_deg);
+    centre.push_back(1000 * c->rim_centre_error);
+    if (c->bottom_seen) depth.push_back(100 * std::abs(c->depth_error) / c->true_depth);
+    else {
+      ++hidden;
+      bounded += c->depth_holds();
+    }
+  }
+  const double n = static_cast<double>(checks.size());
+  char row[400];
+  auto q = [](const std::vector<double>& v, double f) { return v.empty() ? NAN : tooluse::percentile(v, f); };
+  std::snprintf(row, sizeof row, "| %s | %zu | %.0f %% | **%.1f %%** | %.1f / %.1f | %.1f / %.1f | %.0f / %.0f %% | %d: %d |", label.c_str(), checks.size(),
+                100 * perceived / n, 100 * within / n, q(opening, 0.5), q(opening, 0.95), q(centre, 0.5), q(centre, 0.95), q(depth, 0.5), q(depth, 0.95),
+                hidden, bounded);
+  return row;
+}
+
+}  // namespace
+
+int run_perception_eval_command(const PerceptionEvalArguments& a) {
+  if (a.seeds < 1) throw tooluse::Error("--seeds must be at least 1");
+  if (a.jobs < 1 || a.jobs > 64) throw tooluse::Error("--jobs must be 1 to 64");
+  const auto [options_set, settings] = episode_options(a.settings);
+  const ep::EpisodeOptions base_options = options_set;  // a lambda cannot capture a structured binding in C++20
+  const std::vector<std::string> names = expand_sources(a.containers, false);
+  const ep::RobotSetup& robot = ep::bundled_pr2();
+  std::vector<ep::ContainerPerceptionCheck> checks(names.size() * static_cast<std::size_t>(a.seeds));
+  std::atomic<std::size_t> next{0}, done{0};
+  auto work = [&] {
+    for (std::size_t k; (k = next++) < checks.size();) {
+      const auto [object, truth] = container_with_truth(names[k / static_cast<std::size_t>(a.seeds)]);
+      ep::EpisodeOptions options = base_options;
+      options.seed = k % static_cast<std::size_t>(a.seeds);
+      checks[k] = ep::check_container_perception(object, truth, robot, options);
+      ++done;
+    }
+  };
+  std::vector<std::thread> workers;
+  for (int j = 1; j < a.jobs; ++j) workers.emplace_back(work);
+  work();
+  for (auto& w : workers) w.join();
+
+  if (!a.out.empty()) {
+    if (fs::path(a.out).has_parent_path()) fs::create_directories(fs::path(a.out).parent_path());
+    std::ofstream file(a.out);
+    if (!file) throw tooluse::Error("cannot write '" + a.out + "'");
+    for (const auto& c : checks) {
+      nlohmann::json j = check_json(c);
+      if (!settings.empty()) j["settings"] = settings;
+      file << j.dump() << '\n';
+    }
+  }
+  std::map<std::string, std::vector<const ep::ContainerPerceptionCheck*>> by_kind;
+  std::vector<const ep::ContainerPerceptionCheck*> all;
+  for (const auto& c : checks) {
+    by_kind[kind_of(c.container)].push_back(&c);
+    all.push_back(&c);
+  }
+  std::printf("| kind | scans | perceived | within bounds | opening ° p50 / p95 | rim centre mm p50 / p95 | depth error p50 / p95 (bottom seen) | bottom hidden: bounds hold |\n");
+  std::printf("|---|---|---|---|---|---|---|---|\n");
+  for (const auto& [kind, list] : by_kind) std::printf("%s\n", summary_row(kind, list).c_str());
+  std::printf("%s\n", summary_row("all", all).c_str());
+  const ep::PerceptionTolerance bounds;
+  std::printf("\nWithin bounds: opening <= %.0f°, rim centre <= %.0f mm, depth within %.0f %% (a hidden bottom: the truth between the lower bound and the "
+              "bound from the outside, give or take as much); %d seeds per container.\n",
+              bounds.opening_deg, 1000 * bounds.rim_centre, 100 * bounds.depth_fraction, a.seeds);
+  int listed = 0;
+  for (const auto& c : checks) {
+    if (c.within()) continue;
+    if (listed++ == 0) std::printf("\nOut of bounds:\n");
+    if (!c.perceived) std::printf("- %s seed %llu: %s\n", c.container.c_str(), static_cast<unsigned long long>(c.seed), c.error.c_str());
+    else
+      std::printf("- %s seed %llu: opening %.1f°, rim centre %.1f mm, depth %+.1f mm of %.1f%s\n", c.container.c_str(), static_cast<unsigned long long>(c.seed),
+                  c.opening_error_deg, 1000 * c.rim_centre_error, 1000 * c.depth_error, 1000 * c.true_depth,
+                  c.bottom_seen ? "" : (" (bottom hidden, bound " + std::to_string(std::lround(1000 * c.depth_bound)) + " mm)").c_str());
   }
   return 0;
 }

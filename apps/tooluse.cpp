@@ -10,7 +10,8 @@
 //                  [--set NAME=VALUE]...
 //   tooluse settings [--task T] [--markdown]
 //   tooluse report F.jsonl... [--picture HEAT.png] [--reasons]
-// CLOUD is a PLY, PCD or XYZ file in metres, or kitchen:NAME for a bundled procedural object
+// CLOUD is a PLY, PCD or XYZ file in metres, kitchen:NAME for a bundled procedural object or
+// gen:KIND:INDEX for a generated one
 // (scanned by the simulated depth camera, or sampled whole with --complete).
 #include <CLI/CLI.hpp>
 
@@ -78,16 +79,16 @@ int run_fit(const std::string& cloud_path, const std::string& model, bool json, 
   return 0;
 }
 
-/// A file, or kitchen:NAME: the bundled object scanned as an episode scans it (a tool on a
-/// turntable, a container from the robot's head on the table), or sampled whole.
+/// A file, kitchen:NAME or a generated gen:KIND:INDEX: the object scanned as an episode scans it
+/// (a tool on a turntable, a container from the robot's head on the table), or sampled whole.
 tooluse::Points3 read_cloud(const std::string& source, bool tool, bool complete) {
   const std::string prefix = "kitchen:";
-  if (source.rfind(prefix, 0) != 0) return tooluse::load_point_cloud(source);
-  const std::string name = source.substr(prefix.size());
-  const tooluse::LabelledObject object = tool ? tooluse::kitchen_tool(name).object : tooluse::kitchen_container(name).object;
-  const tooluse::TriangleMesh mesh = object.mesh();
-  if (complete) return tooluse::sample_surface(mesh, 6000, 1);
-  return tool ? tooluse::ScanPlan{}.scan_tool(mesh, 0) : tooluse::episode::head_scan(mesh);
+  const bool bundled = source.rfind(prefix, 0) == 0, generated = source.rfind("gen:", 0) == 0;
+  if (!bundled && !generated) return tooluse::load_point_cloud(source);
+  const std::string name = bundled ? source.substr(prefix.size()) : source;
+  const tooluse::episode::EpisodeObject object = tool ? tooluse::episode::kitchen_tool_object(name) : tooluse::episode::kitchen_container_object(name);
+  if (complete) return tooluse::sample_surface(object.seen_mesh(), 6000, 1);
+  return tool ? tooluse::ScanPlan{}.scan_tool(object.seen_mesh(), 0) : tooluse::episode::head_scan(object);
 }
 
 void print_warnings(const std::vector<std::string>& warnings) {
@@ -205,6 +206,14 @@ int main(int argc, char** argv) {
   trials->add_option("--set", ta.settings, "NAME=VALUE: change one of every episode's options (tooluse settings lists them)");
   trials->add_flag("--resume", ta.resume, "keep the trials already in --out (a sweep cut short) and run only the others");
 
+  auto* eval = app.add_subcommand("eval-perception", "scan containers of known truth from the head as an episode does; the error distribution");
+  PerceptionEvalArguments ea;
+  eval->add_option("--containers", ea.containers, "bundled names or generated ones (gen:KIND:A-B, gen:all:A-B)")->capture_default_str();
+  eval->add_option("--seeds", ea.seeds, "scan seeds 0..K-1 per container")->capture_default_str();
+  eval->add_option("--out", ea.out, "also write one JSON line per scan here");
+  eval->add_option("--jobs", ea.jobs, "scans at once")->capture_default_str();
+  eval->add_option("--set", ea.settings, "NAME=VALUE: change one of the episode's options (tooluse settings lists them)");
+
   auto* settings = app.add_subcommand("settings", "the options --set can change: name, default value, unit, range, meaning");
   std::string settings_task;
   bool settings_markdown = false;
@@ -223,23 +232,24 @@ int main(int argc, char** argv) {
   auto* tool = features->add_subcommand("tool", "grasp, tip, heel, action centre, blade and orientation for a task");
   std::string task = "scrape", picture;
   bool complete = false;
-  tool->add_option("CLOUD", cloud_path, "point cloud file (metres), or kitchen:NAME")->required();
+  tool->add_option("CLOUD", cloud_path, "point cloud file (metres), kitchen:NAME or gen:KIND:INDEX")->required();
   tool->add_option("--task", task, "the task")->check(CLI::IsMember({"scrape", "scoop", "cut"}))->capture_default_str();
   tool->add_flag("--json", json, "print the features as JSON");
   tool->add_option("--picture", picture, "draw the cloud, the parts and the features (PNG)");
-  tool->add_flag("--complete", complete, "kitchen:NAME sampled whole instead of scanned");
+  tool->add_flag("--complete", complete, "a bundled or generated object sampled whole instead of scanned");
   auto* container = features->add_subcommand("container", "opening axis, rim, aperture centre, depth, edge point");
   std::vector<double> query;
-  container->add_option("CLOUD", cloud_path, "point cloud file (metres), or kitchen:NAME")->required();
+  container->add_option("CLOUD", cloud_path, "point cloud file (metres), kitchen:NAME or gen:KIND:INDEX")->required();
   container->add_option("--query", query, "X Y Z: also give the rim point nearest this point")->expected(3);
   container->add_flag("--json", json, "print the features as JSON");
   container->add_option("--picture", picture, "draw the cloud and the features (PNG)");
-  container->add_flag("--complete", complete, "kitchen:NAME sampled whole instead of scanned");
+  container->add_flag("--complete", complete, "a bundled or generated object sampled whole instead of scanned");
 
   CLI11_PARSE(app, argc, argv);
   try {
     if (run->parsed()) return run_episode_command(ra);
     if (trials->parsed()) return run_trials_command(ta);
+    if (eval->parsed()) return run_perception_eval_command(ea);
     if (report->parsed()) return run_report_command(rep);
     if (settings->parsed()) return run_settings_command(settings_task, settings_markdown);
     if (fit->parsed()) return run_fit(cloud_path, model, json, surface, seed);

@@ -78,7 +78,7 @@ TEST_CASE("containers: single-view scans from the robot's side", "[perception][c
     if (!bound) {
       CHECK(e.depth_ratio < 0.05);
     } else {  // the bottom is hidden behind the near wall or a narrow neck: said so, and a lower bound
-      CHECK(r.model.depth < c.truth.depth * 1.01);
+      CHECK(r.model.depth < c.truth.depth + 0.002);  // a bound from single noisy points, the rim's among them
       CHECK(r.model.depth_confidence < 0.2);
       // and the outside seen bounds it from above: down to the table, past the inner bottom
       CHECK(p::depth_bound(r.model) > c.truth.depth);

@@ -25,14 +25,19 @@ inline Vector3d container_place(const EpisodeOptions& options) {
   return table_top + options.container_offset;
 }
 
-/// A container's cloud as the robot's head camera sees it in an episode, in the mesh's frame.
-inline Points3 head_scan(const TriangleMesh& mesh, const RobotSetup& robot = bundled_pr2(), const EpisodeOptions& options = {}) {
-  if (mesh.faces.cols() == 0) throw Error("the container's mesh has no faces to scan");
+/// A container's cloud as the robot's head camera sees it in an episode, in the object's frame:
+/// it stands where its simulated mesh would, and the camera sees `object.seen_mesh()`.
+inline Points3 head_scan(const EpisodeObject& object, const RobotSetup& robot = bundled_pr2(), const EpisodeOptions& options = {}) {
+  const TriangleMesh& seen_mesh = object.seen_mesh();
+  if (object.mesh.faces.cols() == 0 || seen_mesh.faces.cols() == 0) throw Error("the container's mesh has no faces to scan");
   const Vector3d place = container_place(options);
-  const Eigen::Isometry3d world_T_mesh = standing_at(mesh, place);
-  const TriangleMesh in_world = transformed(mesh, Eigen::Affine3d(world_T_mesh.matrix()));
+  const Eigen::Isometry3d world_T_mesh = standing_at(object.mesh, place);
+  const TriangleMesh in_world = transformed(seen_mesh, Eigen::Affine3d(world_T_mesh.matrix()));
   const Points3 seen = scan_mesh(in_world, options.scan.head(robot.world_p_camera, place), options.scan.camera, options.seed + 1).points;
   return world_T_mesh.inverse() * seen;
+}
+inline Points3 head_scan(const TriangleMesh& mesh, const RobotSetup& robot = bundled_pr2(), const EpisodeOptions& options = {}) {
+  return head_scan(EpisodeObject{"", mesh, std::nullopt, std::nullopt}, robot, options);
 }
 
 }  // namespace tooluse::episode

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "tooluse/geometry/corpus.hpp"
 #include "tooluse/geometry/kitchen.hpp"
 #include "tooluse/geometry/scanner.hpp"
 #include "tooluse/perception/types.hpp"
@@ -28,6 +29,10 @@ struct EpisodeObject {
   std::string name;
   TriangleMesh mesh;              ///< in the object's frame, metres
   std::optional<Points3> cloud;   ///< in the same frame; scanned from the mesh when absent
+  /// What the camera scans when it differs from the simulated body: a generated object's mesh
+  /// with its scan defects (holes, a missing underside) on a body that has none; `mesh` when absent.
+  std::optional<TriangleMesh> scanned;
+  const TriangleMesh& seen_mesh() const { return scanned ? *scanned : mesh; }
 };
 
 /// Joint positions over time (a recorded episode's trajectory, read back from its CSV).
@@ -153,10 +158,20 @@ struct EpisodeResult {
   std::optional<perception::ContainerModel> container_model;  ///< world frame
 };
 
-/// The bundled procedural objects as episode inputs.
-inline EpisodeObject kitchen_tool_object(const std::string& name) { return {name, kitchen_tool(name).object.mesh(), std::nullopt}; }
+/// The bundled procedural objects as episode inputs (a generated one by its `gen:` name).
+inline EpisodeObject kitchen_tool_object(const std::string& name) {
+  if (const auto gen = parse_corpus_name(name)) {
+    GeneratedTool g = corpus_tool(*gen);
+    return {name, g.shape.object.mesh(), std::nullopt, std::move(g.scanned)};
+  }
+  return {name, kitchen_tool(name).object.mesh(), std::nullopt, std::nullopt};
+}
 inline EpisodeObject kitchen_container_object(const std::string& name) {
-  return {name, kitchen_container(name).object.mesh(), std::nullopt};
+  if (const auto gen = parse_corpus_name(name)) {
+    GeneratedContainer g = corpus_container(*gen);
+    return {name, g.shape.object.mesh(), std::nullopt, std::move(g.scanned)};
+  }
+  return {name, kitchen_container(name).object.mesh(), std::nullopt, std::nullopt};
 }
 
 }  // namespace tooluse::episode

@@ -10,6 +10,7 @@
 #include <chrono>
 #include <variant>
 
+#include "tooluse/episode/perception_check.hpp"
 #include "tooluse/episode/rehearsal.hpp"
 #include "tooluse/episode/scan.hpp"
 #include "tooluse/episode/settings.hpp"
@@ -57,13 +58,12 @@ inline ContainerInScene place_container(Stage& stage, const EpisodeObject& objec
   c.bottom = place.z();
   c.radius = 0.5 * std::min(hi.x() - lo.x(), hi.y() - lo.y());
   c.mesh = transformed(cmesh, Eigen::Affine3d(c.world_T_container.matrix()));
-  const Points3 cloud_world = object.cloud ? Points3(c.world_T_container * *object.cloud)
-                                           : scan_mesh(c.mesh, stage.head_views, options.scan.camera, options.seed + 1).points;
-  // it stands on the table: its opening faces up, give or take a tilted rim
-  perception::PerceptionOptions container_perception = options.perception;
-  if (container_perception.container.opening_within.half_angle >= std::numbers::pi)
-    container_perception.container.opening_within = {Vector3::UnitZ(), 30.0 * std::numbers::pi / 180};
-  auto seen = perception::perceive_container(cloud_world, container_perception);
+  const Points3 cloud_world =
+      object.cloud ? Points3(c.world_T_container * *object.cloud)
+                   : scan_mesh(object.scanned ? transformed(*object.scanned, Eigen::Affine3d(c.world_T_container.matrix())) : c.mesh, stage.head_views,
+                               options.scan.camera, options.seed + 1)
+                         .points;
+  auto seen = perception::perceive_container(cloud_world, table_container_perception(options.perception));
   stage.result.perception_ms += seen.time_ms;
   stage.result.warnings.insert(stage.result.warnings.end(), seen.warnings.begin(), seen.warnings.end());
   c.model = seen.model;
@@ -269,7 +269,7 @@ void simulate_here(T& task, const RobotSetup& robot, const EpisodeObject& tool_o
   // -- the tool, seen on its own from around -------------------------------------------------------
   if (tool_object.mesh.faces.cols() == 0 && !tool_object.cloud) throw Refusal("the tool has neither a mesh nor a cloud");
   if (tool_object.mesh.faces.cols() == 0) throw Refusal("the tool needs a mesh for the simulation");
-  const Points3 tool_cloud = tool_object.cloud ? *tool_object.cloud : options.scan.scan_tool(tool_object.mesh, options.seed);
+  const Points3 tool_cloud = tool_object.cloud ? *tool_object.cloud : options.scan.scan_tool(tool_object.seen_mesh(), options.seed);
   stage.tool = task.perceive_tool(tool_cloud, options.perception);
   result.perception_ms += stage.tool.time_ms;
   result.warnings = stage.tool.warnings;

@@ -69,7 +69,8 @@ struct ProceduralTool {
 struct ContainerTruth {
   Vector3 opening_axis = Vector3::UnitZ();
   Vector3 rim_centre = Vector3::Zero();  ///< at the top of the wall
-  double rim_radius = 0;                 ///< of the wall's middle at the top
+  double rim_radius = 0;                 ///< of the wall's middle at the top (oval: the mean of its half-axes)
+  double mouth_radius = 0;               ///< the opening's inside at the top (oval: its smaller half-axis)
   double depth = 0;                      ///< from the rim to the inner bottom
 };
 
@@ -196,6 +197,7 @@ inline ProceduralContainer vessel(std::string name, std::vector<Eigen::Vector2d>
   c.truth.depth = inner.back().y();
   c.truth.rim_centre = {0, 0, inner.back().y()};
   c.truth.rim_radius = inner.back().x() + wall / 2;
+  c.truth.mouth_radius = inner.back().x();
   return c;
 }
 }  // namespace detail

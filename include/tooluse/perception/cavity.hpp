@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "tooluse/core/error.hpp"
+#include "tooluse/core/statistics.hpp"
 #include "tooluse/geometry/points.hpp"
 #include "tooluse/perception/types.hpp"
 
@@ -140,6 +141,65 @@ inline Cavity cavity_along(const Eigen::Ref<const Points3>& points, const Vector
   out.max_depth = deepest;
   for (double d : depth)
     if (d > deepest / 3) out.wet_area += area;
+  return out;
+}
+
+/// The points on the crest of the wall around `inside` (a point within the opening), across `up`:
+/// rays out every 2.5 degrees over the cloud's height map climb the wall to its first top, where
+/// the height next falls by more than `drop` or the cloud ends; the point that gave each top is
+/// the crest's (duplicates dropped). Cells without points are passed over: the floor behind a
+/// near wall that the camera could not see is unknown, not low. A ray that reaches much farther
+/// or nearer than the rays within 18 degrees of it (along a handle, however high it rises, or to
+/// a bump inside) is left out, and the crest is found whether the rim is level across `up` or not.
+inline std::vector<int> crest_points(const Eigen::Ref<const Points3>& points, const Vector3& up_direction, const Vector3& inside, double cell, double drop) {
+  require_finite_points(points, "cloud for the crest");
+  if (!(cell > 0) || !(drop > 0) || !inside.allFinite()) throw Error("the crest needs a positive cell and drop and a finite point inside");
+  const Vector3 up = up_direction.normalized(), e1 = up.unitOrthogonal(), e2 = up.cross(e1);
+  Eigen::Matrix<double, 3, 3> R;
+  R.row(0) = e1.transpose();
+  R.row(1) = e2.transpose();
+  R.row(2) = up.transpose();
+  const Points3 local = R * points;
+  const detail::HeightField f = detail::height_field(local, cell);
+  const Vector3 lo = local.rowwise().minCoeff(), start = R * inside;
+  const double cx = (start.x() - lo.x()) / f.size + 2, cy = (start.y() - lo.y()) / f.size + 2;
+  std::vector<int> ray_point(144, -1);  // one point a ray: a handle's broad top weighs no more than the rim's rays
+  std::vector<double> ray_reach(144, 0.0);
+  for (int ray = 0; ray < 144; ++ray) {
+    const double a = 2 * std::numbers::pi * ray / 144, dx = std::cos(a), dy = std::sin(a);
+    double highest = -std::numeric_limits<double>::infinity(), reach = 0;
+    int highest_cell = -1;
+    for (double t = 0;; t += 0.5) {
+      const int x = static_cast<int>(std::floor(cx + t * dx)), y = static_cast<int>(std::floor(cy + t * dy));
+      if (x < 0 || y < 0 || x >= f.nx || y >= f.ny) break;
+      const std::size_t c = static_cast<std::size_t>(y * f.nx + x);
+      if (!std::isfinite(f.top[c])) continue;
+      if (f.top[c] > highest) {
+        highest = f.top[c];
+        highest_cell = static_cast<int>(c);
+        reach = t;
+      } else if (f.top[c] < highest - drop) {
+        break;
+      }
+    }
+    if (highest_cell >= 0 && f.top_point[static_cast<std::size_t>(highest_cell)] >= 0) {
+      ray_point[static_cast<std::size_t>(ray)] = f.top_point[static_cast<std::size_t>(highest_cell)];
+      ray_reach[static_cast<std::size_t>(ray)] = reach;
+    }
+  }
+  // A ray whose top lies much farther or nearer than its neighbours' (within 18 degrees either
+  // side) ran along a handle or stopped on a bump: a rim's reach changes slowly with the angle.
+  std::vector<int> out;
+  for (int ray = 0; ray < 144; ++ray) {
+    if (ray_point[static_cast<std::size_t>(ray)] < 0) continue;
+    std::vector<double> around;
+    for (int k = ray - 7; k <= ray + 7; ++k)
+      if (const std::size_t m = static_cast<std::size_t>((k + 144) % 144); ray_point[m] >= 0) around.push_back(ray_reach[m]);
+    const double typical = percentile(around, 0.5);
+    if (std::abs(ray_reach[static_cast<std::size_t>(ray)] - typical) <= 0.15 * typical + 1.0) out.push_back(ray_point[static_cast<std::size_t>(ray)]);
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
   return out;
 }
 

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "tooluse/core/math.hpp"
+#include "tooluse/core/random.hpp"
 #include "tooluse/core/statistics.hpp"
 #include "tooluse/geometry/pca.hpp"
 #include "tooluse/perception/cavity.hpp"
@@ -53,6 +54,39 @@ inline Eigen::Vector3d fit_circle(const std::vector<Eigen::Vector2d>& p) {
     if (step.norm() < 1e-10) break;
   }
   return c;
+}
+
+/// The circle through the most points within `gate` or a fifth of the least-squares circle's
+/// radius of it (an oval rim's points all are), of 256 circles through three of them (drawn with
+/// a fixed seed), refitted to those points: a start that a handle's points, a fifth of them or
+/// more, do not pull off the rim.
+inline Eigen::Vector3d consensus_circle(const std::vector<Eigen::Vector2d>& p, double gate) {
+  if (p.size() < 8) return fit_circle(p);
+  Rng rng(1);
+  Eigen::Vector3d best = fit_circle(p);
+  std::size_t best_count = 0;
+  const double within = std::max(gate, 0.2 * best(2));  // one scale for all: a wider circle earns no wider gate
+  auto inliers = [&](const Eigen::Vector3d& c) {
+    std::vector<Eigen::Vector2d> in;
+    for (const auto& q : p)
+      if (std::abs((q - c.head<2>()).norm() - c(2)) <= within) in.push_back(q);
+    return in;
+  };
+  for (int trial = 0; trial < 256; ++trial) {
+    const Eigen::Vector2d a = p[rng.index(p.size())], b = p[rng.index(p.size())], c = p[rng.index(p.size())];
+    const Eigen::Vector2d ab = b - a, ac = c - a;
+    const double det = 2 * (ab.x() * ac.y() - ab.y() * ac.x());
+    if (std::abs(det) < 1e-12) continue;
+    const Eigen::Vector2d centre = a + Eigen::Vector2d(ac.y() * ab.squaredNorm() - ab.y() * ac.squaredNorm(), ab.x() * ac.squaredNorm() - ac.x() * ab.squaredNorm()) / det;
+    const Eigen::Vector3d circle(centre.x(), centre.y(), (a - centre).norm());
+    const std::size_t count = inliers(circle).size();
+    if (count > best_count) {
+      best_count = count;
+      best = circle;
+    }
+  }
+  const std::vector<Eigen::Vector2d> in = inliers(best);
+  return in.size() >= 8 ? fit_circle(in) : best;
 }
 
 /// The signed distance of p from a superellipse s = (cx, cy, a, b, angle, exponent) along the ray
@@ -170,8 +204,8 @@ inline RimBand rim_band(const Points3& points, const Vector3& opening_up, double
   return out;
 }
 
-/// The rim through the band's points, in the plane across `band.up`: a robust circle (three
-/// rounds of 3-MAD rejection: handles, spills, outliers drop out), then a superellipse when the
+/// The rim through the band's points, in the plane across `band.up`: a robust circle (the
+/// consensus circle, then three rounds of 3-MAD rejection: handles, spills, outliers drop out), then a superellipse when the
 /// rim is seen on 70 % of its circumference and fits clearly better.
 inline Rim fit_rim(const Points3& points, const RimBand& band, double voxel_size) {
   const Vector3& up = band.up;
@@ -183,7 +217,7 @@ inline Rim fit_rim(const Points3& points, const RimBand& band, double voxel_size
     heights.push_back(up.dot(points.col(i)));
   }
   std::vector<char> inlier(flat.size(), 1);
-  Eigen::Vector3d circle = fit_circle(flat);
+  Eigen::Vector3d circle = consensus_circle(flat, std::max(2 * voxel_size, 0.004));
   for (int round = 0; round < 3; ++round) {
     std::vector<double> dev;
     for (const auto& p : flat) dev.push_back(std::abs((p - circle.head<2>()).norm() - circle(2)));
@@ -241,6 +275,77 @@ inline Rim fit_rim(const Points3& points, const RimBand& band, double voxel_size
   r.major_direction = std::cos(s(4)) * e1 + std::sin(s(4)) * e2;
   r.centre = s(0) * e1 + s(1) * e2 + rim_height * up;
   return r;
+}
+
+/// The rim's points: the crest of the wall around the opening (`crest_points`), however high a
+/// handle beside it rises. The rays start from each of `starts` (points likely inside the
+/// opening); of those crests and the top bands along the axis and along `band_up`, the one whose
+/// circle has points along the greatest length of it is taken.
+inline RimBand rim_crest(const Points3& points, const Vector3& opening_up, const std::vector<Vector3>& starts, const Vector3& band_up, double cell, double band,
+                         double voxel_size, const DirectionCone& opening_within) {
+  RimBand best{opening_up, {}};
+  Rim best_circle;
+  std::size_t best_kept = 0;
+  auto kept_by = [&](const Rim& circle, const std::vector<int>& crest) {
+    std::vector<Vector3> near;
+    for (int i : crest) {
+      const Vector3 d = points.col(i) - circle.centre;
+      if (std::abs((d - d.dot(circle.normal) * circle.normal).norm() - circle.radius()) < 0.15 * circle.radius() + voxel_size) near.push_back(points.col(i));
+    }
+    return near;
+  };
+  double best_score = 0;
+  bool best_is_band = false;
+  std::vector<RimBand> candidates;
+  for (const Vector3& inside : starts) candidates.push_back({opening_up, crest_points(points, opening_up, inside, cell, cell)});
+  const std::size_t first_band = candidates.size();
+  for (const Vector3& up : {opening_up, band_up}) {
+    try {
+      candidates.push_back(rim_band(points, up, band, opening_within));  // a scan closed under the rim has no crest inside
+    } catch (const Error&) {  // too few points at the top: the crests may still do
+    }
+  }
+  for (std::size_t k = 0; k < candidates.size(); ++k) {
+    RimBand& candidate = candidates[k];
+    if (candidate.points.size() < 8) continue;
+    const Rim circle = fit_rim(points, candidate, voxel_size);
+    const std::vector<Vector3> near = kept_by(circle, candidate.points);
+    // the rim is the widest circle seen all around the opening: the length of its arcs with points
+    const Vector3 e1 = circle.normal.unitOrthogonal(), e2 = circle.normal.cross(e1);
+    std::array<char, 36> sectors{};
+    for (const Vector3& q : near) {
+      const Vector3 d = q - circle.centre;
+      sectors[static_cast<std::size_t>(static_cast<int>((std::atan2(e2.dot(d), e1.dot(d)) + std::numbers::pi) / (2 * std::numbers::pi) * 36) % 36)] = 1;
+    }
+    const std::size_t kept = near.size();
+    const double score = static_cast<double>(std::count(sectors.begin(), sectors.end(), 1)) * circle.radius();
+    if (kept >= 8 && score > best_score) {
+      best_score = score;
+      best_is_band = k >= first_band;
+      best_kept = kept;
+      best = std::move(candidate);
+      best_circle = circle;
+    }
+  }
+  if (best_kept < 8) return rim_band(points, opening_up, band, opening_within);  // throws, naming the problem, when nothing will do
+  if (best_is_band) return best;
+  // The axis from the plane through the crest points near the circle, the crest again across it,
+  // until the axis settles (a crest across a wrong axis still lies mostly on the rim).
+  const bool keep_in_cone = opening_within.admits(opening_up);
+  for (int round = 0; round < 4; ++round) {
+    const std::vector<Vector3> near = kept_by(best_circle, best.points);
+    if (near.size() < 8) break;
+    Vector3 normal = principal_axes(to_points(near)).axes.col(2);
+    if (normal.dot(best.up) < 0) normal = -normal;
+    if (!(normal.dot(opening_up) > std::cos(20.0 * std::numbers::pi / 180) && (!keep_in_cone || opening_within.admits(normal)))) break;
+    const bool settled = normal.dot(best.up) > std::cos(0.5 * std::numbers::pi / 180);
+    RimBand next{normal, crest_points(points, normal, best_circle.centre, cell, cell)};
+    if (next.points.size() < 8) break;
+    best = std::move(next);
+    best_circle = fit_rim(points, best, voxel_size);
+    if (settled) break;
+  }
+  return best;
 }
 
 struct InnerBottom {
@@ -305,10 +410,20 @@ inline ContainerModel build_container_model(const Points3& points, double voxel_
   m.voxel_size = voxel_size;
   m.diagonal = (points.rowwise().maxCoeff() - points.rowwise().minCoeff()).norm();
   m.cavity = detail::opening_of(points, voxel_size, options, m.warnings);
-  const detail::RimBand band = detail::rim_band(points, m.cavity.up, options.rim_band_voxels * voxel_size, options.opening_within);
+  const double cell = options.cavity_cell_voxels * voxel_size;
+  // Upright within a cone (a container on a table): the crest is looked for across the cone's
+  // axis, not the turn that holds the most, which leans towards what the near wall hides.
+  const bool upright = options.opening_within.half_angle < std::numbers::pi && options.opening_within.admits(m.cavity.up);
+  Vector3 median;  // of the cloud: inside the opening of most containers seen from above, handles and all
+  for (int i = 0; i < 3; ++i) {
+    std::vector<double> coordinate(static_cast<std::size_t>(points.cols()));
+    for (Eigen::Index k = 0; k < points.cols(); ++k) coordinate[static_cast<std::size_t>(k)] = points(i, k);
+    median(i) = percentile(coordinate, 0.5);
+  }
+  const detail::RimBand band = detail::rim_crest(points, upright ? options.opening_within.axis : m.cavity.up, {m.cavity.deepest, median}, m.cavity.up, cell, options.rim_band_voxels * voxel_size, voxel_size,
+                                                 options.opening_within);
   m.rim = detail::fit_rim(points, band, voxel_size);
   const Rim& r = m.rim;
-  const double cell = options.cavity_cell_voxels * voxel_size;
   m.cavity = cavity_along(points, r.normal, cell);
   if (const auto bottom = detail::inner_bottom(points, r, cell); bottom && bottom->confidence > 0) {
     m.depth = bottom->depth;
