@@ -10,6 +10,8 @@
 #
 # Sweeps: kitchen-cut, kitchen-scrape, kitchen-scoop (every bundled tool and container), ycb-cut,
 # ycb-scrape, ycb-scoop (the YCB tools with the YCB, pan and bundled containers; needs the assets).
+# Perception checks (`tooluse eval-perception`, a table each): perception-dev (the generated
+# containers 0-33 of every kind), perception-heldout (100-199), three scan seeds each.
 # CLI (default build/apps/tooluse) is the program, SEEDS (default 1) the seeds per pair.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -38,6 +40,13 @@ if [ "${1:-}" = "--run" ]; then
   shift
   built_from="$("$cli" --version | sed -n 's/.*(\(.*\))$/\1/p')"  # the commit the CLI was built from
   for name in "$@"; do
+    case "$name" in
+      perception-dev | perception-heldout)
+        range="$([ "$name" = perception-dev ] && echo 0-33 || echo 100-199)"
+        "$cli" eval-perception --containers "gen:all:$range" --seeds 3 --jobs 2 > "$dir/$name.md"
+        { echo "eval-perception --containers gen:all:$range --seeds 3"; echo "$built_from"; date -u +%F; } > "$dir/$name.run"
+        continue ;;
+    esac
     args="$(sweep_arguments "$name")"
     resume=""
     if [ "${RESUME:-0}" = 1 ]; then resume="--resume"; else rm -f "$dir/$name".shard-*.jsonl; fi
@@ -49,6 +58,13 @@ if [ "${1:-}" = "--run" ]; then
 fi
 
 page="$root/docs/results.md"
+run_line() {  # NAME → the command, commit and day it ran, from its .run file
+  if [ -f "$dir/$1.run" ]; then
+    mapfile -t run < "$dir/$1.run"
+    echo "\`tooluse ${run[0]}\` at ${run[1]}, ${run[2]}."
+    echo
+  fi
+}
 {
   echo "# Results"
   echo
@@ -62,12 +78,17 @@ page="$root/docs/results.md"
     echo
     echo "## $name"
     echo
-    if [ -f "$dir/$name.run" ]; then
-      mapfile -t run < "$dir/$name.run"
-      echo "\`tooluse ${run[0]}\` at ${run[1]}, ${run[2]}."
-      echo
-    fi
+    run_line "$name"
     "$cli" report "$f" --reasons --picture "$dir/$name.png" | sed "s#^heat map: $root/docs/#heat map: #; s#^\#\#\# #\#\#\# #"
+  done
+  for f in "$dir"/perception-*.md; do
+    [ -e "$f" ] || continue
+    name="$(basename "$f" .md)"
+    echo
+    echo "## $name"
+    echo
+    run_line "$name"
+    sed '/^Out of bounds:/,$d' "$f"  # the table and its bounds; the stored file lists every scan out of them
   done
 } > "$page"
 echo "scripts/results.sh: wrote $page"

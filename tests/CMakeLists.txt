@@ -36,11 +36,12 @@ tooluse_add_test(NAME test_superquadric_fit SOURCES superquadric/fit.test.cpp LI
 tooluse_add_test(NAME test_superquadric_recovery SOURCES superquadric/recovery.test.cpp LINK ${TOOLUSE_PIPELINE_LIB})
 tooluse_add_test(NAME test_io SOURCES io/picture.test.cpp io/fit_json.test.cpp LINK tooluse::io tooluse::fit)
 tooluse_add_test(NAME test_perception_io SOURCES perception/cloud_io.test.cpp LINK tooluse::perception)
-tooluse_add_test(NAME test_perception_geometry SOURCES perception/geometry.test.cpp perception/block.test.cpp LINK tooluse::core)
+tooluse_add_test(NAME test_perception_geometry SOURCES perception/geometry.test.cpp perception/block.test.cpp perception/corpus.test.cpp LINK tooluse::core)
 tooluse_add_test(NAME test_perception_tools SOURCES perception/tool_features.test.cpp LINK ${TOOLUSE_PIPELINE_LIB})
 tooluse_add_test(NAME test_perception_containers SOURCES perception/container_features.test.cpp LINK ${TOOLUSE_PIPELINE_LIB})
 tooluse_add_test(NAME test_perception_assets SOURCES perception/ycb.test.cpp LINK ${TOOLUSE_PIPELINE_LIB} tooluse::mesh ASSETS)
-tooluse_add_test(NAME test_episode SOURCES episode/episode.test.cpp episode/outputs.test.cpp episode/robot.test.cpp LINK ${TOOLUSE_PIPELINE_LIB})
+tooluse_add_test(NAME test_episode SOURCES episode/episode.test.cpp episode/outputs.test.cpp episode/robot.test.cpp episode/perception_check.test.cpp
+                 LINK ${TOOLUSE_PIPELINE_LIB})
 if(NOT TOOLUSE_SANITIZE)  # test_episode covers the same code under the sanitizers; these add heavier meshes
   tooluse_add_test(NAME test_episode_assets SOURCES episode/ycb_episodes.test.cpp episode/real_pr2_setup.test.cpp LINK ${TOOLUSE_PIPELINE_LIB} tooluse::mesh ASSETS)
 endif()

@@ -293,8 +293,9 @@ inline ProceduralTool draw_tool(const CorpusName& n, Rng& rng) {
     const bool scraper = kind == "scraper";
     const double length = scraper ? rng.uniform(0.03, 0.06) : rng.uniform(0.06, 0.13), width = scraper ? rng.uniform(0.05, 0.09) : rng.uniform(0.045, 0.1);
     const double pitch = kind == "turner" ? rng.uniform(10.0, 35.0) * std::numbers::pi / 180 : 0.0;
-    t = flat_tool(name, scraper ? 0.6 * handle_length : handle_length, {scraper ? 0.6 * handle_length : handle_length, handle_width, handle_thickness},
-                  {length, width, rng.uniform(0.0012, 0.004)}, pitch);
+    const double handle = scraper ? 0.05 + 0.5 * handle_length : handle_length;  // a scraper's is short and stout
+    t = flat_tool(name, handle, {handle, handle_width, scraper ? std::max(handle_thickness, 0.015) : handle_thickness}, {length, width, rng.uniform(0.0012, 0.004)},
+                  pitch);
   } else if (kind == "chef_knife") {
     t = draw_knife(name, rng, rng.uniform(0.14, 0.23), rng.uniform(0.03, 0.05), rng.uniform(0.003, 0.008), 1.0, handle_length, handle_width, handle_thickness);
   } else if (kind == "paring_knife") {
