@@ -205,7 +205,8 @@ inline RimBand rim_band(const Points3& points, const Vector3& opening_up, double
 }
 
 /// The rim through the band's points, in the plane across `band.up`: a robust circle (the
-/// consensus circle, then three rounds of 3-MAD rejection: handles, spills, outliers drop out), then a superellipse when the
+/// consensus circle, then three rounds of 3-MAD rejection: handles, spills, outliers drop out),
+/// then a superellipse when the
 /// rim is seen on 70 % of its circumference and fits clearly better.
 inline Rim fit_rim(const Points3& points, const RimBand& band, double voxel_size) {
   const Vector3& up = band.up;
@@ -277,6 +278,49 @@ inline Rim fit_rim(const Points3& points, const RimBand& band, double voxel_size
   return r;
 }
 
+/// The points of `indices` within 15 % of the radius (and a voxel) of the circle, across its axis.
+inline std::vector<Vector3> near_circle(const Points3& points, const std::vector<int>& indices, const Rim& circle, double voxel_size) {
+  std::vector<Vector3> near;
+  for (int i : indices) {
+    const Vector3 d = points.col(i) - circle.centre;
+    if (std::abs((d - d.dot(circle.normal) * circle.normal).norm() - circle.radius()) < 0.15 * circle.radius() + voxel_size) near.push_back(points.col(i));
+  }
+  return near;
+}
+
+/// The crest again across the plane through its points near `circle`, until the axis settles
+/// (a crest across a wrong axis still lies mostly on the rim), at most 20 degrees from
+/// `opening_up` and within the cone when that is.
+inline RimBand settled_crest(const Points3& points, RimBand crest, Rim circle, const Vector3& opening_up, double cell, double voxel_size,
+                             const DirectionCone& opening_within) {
+  const bool keep_in_cone = opening_within.admits(opening_up);
+  for (int round = 0; round < 4; ++round) {
+    const std::vector<Vector3> near = near_circle(points, crest.points, circle, voxel_size);
+    if (near.size() < 8) break;
+    Vector3 normal = principal_axes(to_points(near)).axes.col(2);
+    if (normal.dot(crest.up) < 0) normal = -normal;
+    if (!(normal.dot(opening_up) > std::cos(20.0 * std::numbers::pi / 180) && (!keep_in_cone || opening_within.admits(normal)))) break;
+    const bool settled = normal.dot(crest.up) > std::cos(0.5 * std::numbers::pi / 180);
+    RimBand next{normal, crest_points(points, normal, circle.centre, cell, cell)};
+    if (next.points.size() < 8) break;
+    crest = std::move(next);
+    circle = fit_rim(points, crest, voxel_size);
+    if (settled) break;
+  }
+  return crest;
+}
+
+/// The median of each coordinate.
+inline Vector3 coordinate_median(const Points3& points) {
+  Vector3 median;
+  std::vector<double> coordinate(static_cast<std::size_t>(points.cols()));
+  for (int i = 0; i < 3; ++i) {
+    for (Eigen::Index k = 0; k < points.cols(); ++k) coordinate[static_cast<std::size_t>(k)] = points(i, k);
+    median(i) = percentile(coordinate, 0.5);
+  }
+  return median;
+}
+
 /// The rim's points: the crest of the wall around the opening (`crest_points`), however high a
 /// handle beside it rises. The rays start from each of `starts` (points likely inside the
 /// opening); of those crests and the top bands along the axis and along `band_up`, the one whose
@@ -286,14 +330,6 @@ inline RimBand rim_crest(const Points3& points, const Vector3& opening_up, const
   RimBand best{opening_up, {}};
   Rim best_circle;
   std::size_t best_kept = 0;
-  auto kept_by = [&](const Rim& circle, const std::vector<int>& crest) {
-    std::vector<Vector3> near;
-    for (int i : crest) {
-      const Vector3 d = points.col(i) - circle.centre;
-      if (std::abs((d - d.dot(circle.normal) * circle.normal).norm() - circle.radius()) < 0.15 * circle.radius() + voxel_size) near.push_back(points.col(i));
-    }
-    return near;
-  };
   double best_score = 0;
   bool best_is_band = false;
   std::vector<RimBand> candidates;
@@ -309,7 +345,7 @@ inline RimBand rim_crest(const Points3& points, const Vector3& opening_up, const
     RimBand& candidate = candidates[k];
     if (candidate.points.size() < 8) continue;
     const Rim circle = fit_rim(points, candidate, voxel_size);
-    const std::vector<Vector3> near = kept_by(circle, candidate.points);
+    const std::vector<Vector3> near = near_circle(points, candidate.points, circle, voxel_size);
     // the rim is the widest circle seen all around the opening: the length of its arcs with points
     const Vector3 e1 = circle.normal.unitOrthogonal(), e2 = circle.normal.cross(e1);
     std::array<char, 36> sectors{};
@@ -328,24 +364,7 @@ inline RimBand rim_crest(const Points3& points, const Vector3& opening_up, const
     }
   }
   if (best_kept < 8) return rim_band(points, opening_up, band, opening_within);  // throws, naming the problem, when nothing will do
-  if (best_is_band) return best;
-  // The axis from the plane through the crest points near the circle, the crest again across it,
-  // until the axis settles (a crest across a wrong axis still lies mostly on the rim).
-  const bool keep_in_cone = opening_within.admits(opening_up);
-  for (int round = 0; round < 4; ++round) {
-    const std::vector<Vector3> near = kept_by(best_circle, best.points);
-    if (near.size() < 8) break;
-    Vector3 normal = principal_axes(to_points(near)).axes.col(2);
-    if (normal.dot(best.up) < 0) normal = -normal;
-    if (!(normal.dot(opening_up) > std::cos(20.0 * std::numbers::pi / 180) && (!keep_in_cone || opening_within.admits(normal)))) break;
-    const bool settled = normal.dot(best.up) > std::cos(0.5 * std::numbers::pi / 180);
-    RimBand next{normal, crest_points(points, normal, best_circle.centre, cell, cell)};
-    if (next.points.size() < 8) break;
-    best = std::move(next);
-    best_circle = fit_rim(points, best, voxel_size);
-    if (settled) break;
-  }
-  return best;
+  return best_is_band ? best : settled_crest(points, std::move(best), best_circle, opening_up, cell, voxel_size, opening_within);
 }
 
 struct InnerBottom {
@@ -414,14 +433,10 @@ inline ContainerModel build_container_model(const Points3& points, double voxel_
   // Upright within a cone (a container on a table): the crest is looked for across the cone's
   // axis, not the turn that holds the most, which leans towards what the near wall hides.
   const bool upright = options.opening_within.half_angle < std::numbers::pi && options.opening_within.admits(m.cavity.up);
-  Vector3 median;  // of the cloud: inside the opening of most containers seen from above, handles and all
-  for (int i = 0; i < 3; ++i) {
-    std::vector<double> coordinate(static_cast<std::size_t>(points.cols()));
-    for (Eigen::Index k = 0; k < points.cols(); ++k) coordinate[static_cast<std::size_t>(k)] = points(i, k);
-    median(i) = percentile(coordinate, 0.5);
-  }
-  const detail::RimBand band = detail::rim_crest(points, upright ? options.opening_within.axis : m.cavity.up, {m.cavity.deepest, median}, m.cavity.up, cell, options.rim_band_voxels * voxel_size, voxel_size,
-                                                 options.opening_within);
+  // the cloud's median lies inside the opening of most containers seen from above, handles and all
+  const std::vector<Vector3> starts{m.cavity.deepest, detail::coordinate_median(points)};
+  const detail::RimBand band = detail::rim_crest(points, upright ? options.opening_within.axis : m.cavity.up, starts, m.cavity.up, cell,
+                                                 options.rim_band_voxels * voxel_size, voxel_size, options.opening_within);
   m.rim = detail::fit_rim(points, band, voxel_size);
   const Rim& r = m.rim;
   m.cavity = cavity_along(points, r.normal, cell);
