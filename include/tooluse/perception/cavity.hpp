@@ -163,6 +163,7 @@ inline std::vector<int> crest_points(const Eigen::Ref<const Points3>& points, co
   const detail::HeightField f = detail::height_field(local, cell);
   const Vector3 lo = local.rowwise().minCoeff(), start = R * inside;
   const double cx = (start.x() - lo.x()) / f.size + 2, cy = (start.y() - lo.y()) / f.size + 2;
+  if (!(cx >= 0 && cy >= 0 && cx < f.nx && cy < f.ny)) return {};  // a start off the cloud's footprint is inside nothing
   std::vector<int> ray_point(144, -1);  // one point a ray: a handle's broad top weighs no more than the rim's rays
   std::vector<double> ray_reach(144, 0.0);
   for (int ray = 0; ray < 144; ++ray) {
