@@ -76,9 +76,11 @@ TriangleMesh without_faces(const TriangleMesh& mesh, Drop drop) {
 inline Vector3 face_centroid(const TriangleMesh& m, Eigen::Index k) {
   return (m.vertices.col(m.faces(0, k)) + m.vertices.col(m.faces(1, k)) + m.vertices.col(m.faces(2, k))) / 3.0;
 }
+/// The face's unit normal; +z for a face without area (a flap off it stays finite).
 inline Vector3 face_normal(const TriangleMesh& m, Eigen::Index k) {
   const Vector3 a = m.vertices.col(m.faces(0, k)), b = m.vertices.col(m.faces(1, k)), c = m.vertices.col(m.faces(2, k));
-  return (b - a).cross(c - a).normalized();
+  const Vector3 n = (b - a).cross(c - a);
+  return n.norm() > 1e-15 ? Vector3(n.normalized()) : Vector3::UnitZ();
 }
 
 }  // namespace detail
