@@ -324,93 +324,213 @@ int run_trials_command(const TrialsArguments& a) {
   return 0;
 }
 
-int run_report_command(const ReportArguments& a) {
-  // task → tool → container → (successes, trials)
-  std::map<std::string, std::map<std::string, std::map<std::string, std::pair<int, int>>>> table;
-  std::map<std::string, std::vector<std::string>> tool_order, container_order;
-  std::map<std::string, std::vector<std::string>> failures;  // task → "tool / container / seed: reason"
-  for (const auto& path : a.inputs) {
+namespace {
+
+/// One line of a results file, as the report needs it.
+struct TrialRecord {
+  ep::EpisodeResult result;
+  std::string tool_source, container_source;  ///< what the sweep was given (a gen: name, a file); the names when absent
+  std::optional<int> seed;
+};
+
+std::vector<TrialRecord> read_trials(const std::vector<std::string>& inputs) {
+  std::vector<TrialRecord> trials;
+  for (const auto& path : inputs) {
     std::ifstream in(path);
     if (!in) throw tooluse::Error("cannot read '" + path + "'");
     std::string text;
     for (int number = 1; std::getline(in, text); ++number) {
       if (text.empty()) continue;
+      const std::string where = "'" + path + "' line " + std::to_string(number);
       nlohmann::json j;
       try {
         j = nlohmann::json::parse(text);
       } catch (const std::exception& e) {
-        throw tooluse::Error("'" + path + "' line " + std::to_string(number) + " is not JSON: " + e.what());
+        throw tooluse::Error(where + " is not JSON: " + e.what());
       }
-      ep::EpisodeResult r;
+      TrialRecord t;
       try {
-        r = j.get<ep::EpisodeResult>();
+        t.result = j.get<ep::EpisodeResult>();
       } catch (const std::exception& e) {
-        throw tooluse::Error("'" + path + "' line " + std::to_string(number) + ": " + e.what());
+        throw tooluse::Error(where + ": " + e.what());
       }
-      const std::string &task = r.task, &tool = r.tool, &container = r.container;
-      auto remember = [](std::vector<std::string>& v, const std::string& s) {
-        if (std::find(v.begin(), v.end(), s) == v.end()) v.push_back(s);
-      };
-      remember(tool_order[task], tool);
-      remember(container_order[task], container);
-      auto& cell = table[task][tool][container];
-      cell.first += r.success;
-      cell.second += 1;
-      if (!r.success) {
-        const std::string seed = j.contains("seed") ? " (seed " + std::to_string(j["seed"].get<int>()) + ")" : "";
-        failures[task].push_back(tool + " / " + container + seed + ": " + (r.reason.empty() ? std::string("no reason given") : r.reason));
-      }
+      t.tool_source = j.value("tool_source", t.result.tool);
+      t.container_source = j.value("container_source", t.result.container);
+      if (j.contains("seed")) t.seed = j["seed"].get<int>();
+      trials.push_back(std::move(t));
     }
   }
-  if (table.empty()) throw tooluse::Error("no trials in the input");
+  if (trials.empty()) throw tooluse::Error("no trials in the input");
+  return trials;
+}
+
+/// Whether the objects' truth says the task can be done, for bundled and generated objects;
+/// nothing for a mesh file, whose truth is not known.
+std::optional<bool> truth_says_possible(tooluse::Task task, const std::string& tool, const std::string& container) {
+  static std::map<std::string, std::optional<tooluse::ProceduralTool>> tools;
+  static std::map<std::string, std::optional<tooluse::ContainerTruth>> containers;
+  if (!tools.count(tool)) {
+    const auto names = tooluse::kitchen_tool_names();
+    if (const auto gen = tooluse::parse_corpus_name(tool)) tools[tool] = tooluse::corpus_tool(*gen).shape;
+    else if (std::find(names.begin(), names.end(), tool) != names.end()) tools[tool] = tooluse::kitchen_tool(tool);
+    else tools[tool] = std::nullopt;
+  }
+  if (!tools[tool]) return std::nullopt;
+  if (task == tooluse::Task::cut) return tooluse::task_possible(task, *tools[tool], nullptr);
+  if (!containers.count(container)) {
+    const auto names = tooluse::kitchen_container_names();
+    if (const auto gen = tooluse::parse_corpus_name(container)) containers[container] = tooluse::corpus_container(*gen).shape.truth;
+    else if (std::find(names.begin(), names.end(), container) != names.end()) containers[container] = tooluse::kitchen_container(container).truth;
+    else containers[container] = std::nullopt;
+  }
+  if (!containers[container]) return std::nullopt;
+  return tooluse::task_possible(task, *tools[tool], &*containers[container]);
+}
+
+/// Refused before the skill moved the arm: no phase ran.
+bool refused(const ep::EpisodeResult& r) { return r.phases.empty() && !r.replayed; }
+
+std::string percent(int part, int whole) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.1f %%", whole ? 100.0 * part / whole : 0.0);
+  return b;
+}
+
+/// The tool × container success table of one task, in Markdown, and its heat map.
+void print_success_table(const std::string& task, const std::vector<const TrialRecord*>& trials, int files, const std::string& png) {
+  std::vector<std::string> rows, cols;
+  std::map<std::pair<std::string, std::string>, std::pair<int, int>> cells;
+  auto remember = [](std::vector<std::string>& v, const std::string& s) {
+    if (std::find(v.begin(), v.end(), s) == v.end()) v.push_back(s);
+  };
+  for (const auto* t : trials) {
+    remember(rows, t->result.tool);
+    remember(cols, t->result.container);
+    auto& cell = cells[{t->result.tool, t->result.container}];
+    cell.first += t->result.success;
+    cell.second += 1;
+  }
+  int all_s = 0, all_n = 0;
+  std::printf("### %s\n\n| tool |", task.c_str());
+  for (const auto& c : cols) std::printf(" %s |", c.c_str());
+  std::printf(" all |\n|---|");
+  for (std::size_t k = 0; k <= cols.size(); ++k) std::printf("---|");
+  std::printf("\n");
+  tooluse::io::HeatMap map;
+  map.title = task + ": success rate over " + std::to_string(files) + " file(s)";
+  map.columns = cols;
+  for (const auto& tool : rows) {
+    int row_s = 0, row_n = 0;
+    std::printf("| %s |", tool.c_str());
+    std::vector<double> values;
+    std::vector<std::string> text;
+    for (const auto& c : cols) {
+      const auto it = cells.find({tool, c});
+      if (it == cells.end()) {
+        std::printf(" - |");
+        values.push_back(std::numeric_limits<double>::quiet_NaN());
+        text.emplace_back();
+        continue;
+      }
+      const auto [s, n] = it->second;
+      row_s += s, row_n += n;
+      std::printf(" %d/%d |", s, n);
+      values.push_back(static_cast<double>(s) / n);
+      text.push_back(std::to_string(s) + "/" + std::to_string(n));
+    }
+    all_s += row_s, all_n += row_n;
+    std::printf(" %d/%d |\n", row_s, row_n);
+    map.rows.push_back(tool);
+    map.values.push_back(values);
+    map.text.push_back(text);
+  }
+  std::printf("\n%s: %d of %d trials succeeded (%.0f %%)\n\n", task.c_str(), all_s, all_n, all_n ? 100.0 * all_s / all_n : 0.0);
+  tooluse::io::save_png(map, png);
+  std::printf("heat map: %s\n\n", png.c_str());
+}
+
+/// Successes per seed, and the pairs whose outcome is not the same on every seed.
+void print_seed_agreement(const std::vector<const TrialRecord*>& trials, bool reasons) {
+  std::map<int, std::pair<int, int>> per_seed;
+  std::map<std::pair<std::string, std::string>, std::vector<const TrialRecord*>> pairs;
+  for (const auto* t : trials) {
+    if (!t->seed) continue;
+    auto& s = per_seed[*t->seed];
+    s.first += t->result.success;
+    s.second += 1;
+    pairs[{t->result.tool, t->result.container}].push_back(t);
+  }
+  if (per_seed.size() < 2) return;
+  std::printf("Per seed:");
+  for (const auto& [seed, sn] : per_seed) std::printf(" seed %d %d/%d;", seed, sn.first, sn.second);
+  std::vector<std::string> flips;
+  for (const auto& [pair, runs] : pairs) {
+    const bool first = runs.front()->result.success;
+    const bool all_same = std::all_of(runs.begin(), runs.end(), [first](const TrialRecord* r) { return r->result.success == first; });
+    if (all_same) continue;
+    std::string line = pair.first + " / " + pair.second + ":";
+    for (const auto* r : runs)
+      line += " seed " + std::to_string(*r->seed) + (r->result.success ? " succeeded;" : " failed (" + r->result.reason + ");");
+    flips.push_back(line);
+  }
+  std::printf(" pairs whose outcome differs between seeds: %zu of %zu\n\n", flips.size(), pairs.size());
+  if (reasons && !flips.empty()) {
+    for (const auto& f : flips) std::printf("- %s\n", f.c_str());
+    std::printf("\n");
+  }
+}
+
+/// Outcomes against what the objects' truth says can be done (bundled and generated objects).
+void print_against_truth(tooluse::Task task, const std::vector<const TrialRecord*>& trials) {
+  int possible = 0, done = 0, refused_possible = 0, impossible = 0, declined = 0, refused_impossible = 0;
+  for (const auto* t : trials) {
+    const auto says = truth_says_possible(task, t->tool_source, t->container_source);
+    if (!says) continue;
+    if (*says) {
+      ++possible;
+      done += t->result.success;
+      refused_possible += refused(t->result);
+    } else {
+      ++impossible;
+      declined += !t->result.success;
+      refused_impossible += refused(t->result);
+    }
+  }
+  if (possible + impossible == 0) return;
+  std::printf("Against the objects' truth:");
+  if (possible)
+    std::printf(" where the task is possible, %d of %d succeeded (%s; %d refused before the skill ran)%s", done, possible,
+                percent(done, possible).c_str(), refused_possible, impossible ? ";" : "");
+  if (impossible) std::printf(" where it is not, %d of %d did not succeed (%d refused)", declined, impossible, refused_impossible);
+  std::printf("\n\n");
+}
+
+}  // namespace
+
+int run_report_command(const ReportArguments& a) {
+  const std::vector<TrialRecord> trials = read_trials(a.inputs);
+  std::map<std::string, std::vector<const TrialRecord*>> by_task;
+  for (const auto& t : trials) by_task[t.result.task].push_back(&t);
   std::string picture_base = a.picture;
   if (picture_base.empty()) picture_base = (fs::path(a.inputs.front()).replace_extension("")).string();
   else if (fs::path(picture_base).extension() == ".png") picture_base = fs::path(picture_base).replace_extension("").string();
-  for (const auto& [task, tools] : table) {
-    const auto& cols = container_order[task];
-    int all_s = 0, all_n = 0;
-    std::printf("### %s\n\n| tool |", task.c_str());
-    for (const auto& c : cols) std::printf(" %s |", c.c_str());
-    std::printf(" all |\n|---|");
-    for (std::size_t k = 0; k <= cols.size(); ++k) std::printf("---|");
+  for (const auto& [task, records] : by_task) {
+    const std::string png = by_task.size() == 1 ? picture_base + ".png" : picture_base + "_" + task + ".png";
+    print_success_table(task, records, static_cast<int>(a.inputs.size()), png);
+    print_seed_agreement(records, a.reasons);
+    const bool known_task = std::any_of(std::begin(tooluse::kAllTasks), std::end(tooluse::kAllTasks),
+                                        [name = task](tooluse::Task t) { return tooluse::to_string(t) == name; });
+    if (known_task) print_against_truth(tooluse::parse_task(task), records);  // a task of the user's own has no truth here
+    if (!a.reasons) continue;
+    std::vector<std::string> failures;
+    for (const auto* t : records)
+      if (!t->result.success)
+        failures.push_back(t->result.tool + " / " + t->result.container + (t->seed ? " (seed " + std::to_string(*t->seed) + ")" : "") + ": " +
+                           (t->result.reason.empty() ? std::string("no reason given") : t->result.reason));
+    if (failures.empty()) continue;
+    std::printf("Trials that did not succeed:\n\n");
+    for (const auto& f : failures) std::printf("- %s\n", f.c_str());
     std::printf("\n");
-    tooluse::io::HeatMap map;
-    map.title = task + ": success rate over " + std::to_string(a.inputs.size()) + " file(s)";
-    map.columns = cols;
-    for (const auto& tool : tool_order[task]) {
-      int row_s = 0, row_n = 0;
-      std::printf("| %s |", tool.c_str());
-      std::vector<double> values;
-      std::vector<std::string> text;
-      for (const auto& c : cols) {
-        const auto it = tools.at(tool).find(c);
-        if (it == tools.at(tool).end()) {
-          std::printf(" - |");
-          values.push_back(std::numeric_limits<double>::quiet_NaN());
-          text.emplace_back();
-          continue;
-        }
-        const auto [s, n] = it->second;
-        row_s += s, row_n += n;
-        std::printf(" %d/%d |", s, n);
-        values.push_back(static_cast<double>(s) / n);
-        text.push_back(std::to_string(s) + "/" + std::to_string(n));
-      }
-      all_s += row_s, all_n += row_n;
-      std::printf(" %d/%d |\n", row_s, row_n);
-      map.rows.push_back(tool);
-      map.values.push_back(values);
-      map.text.push_back(text);
-    }
-    std::printf("\n%s: %d of %d trials succeeded (%.0f %%)\n\n", task.c_str(), all_s, all_n, all_n ? 100.0 * all_s / all_n : 0.0);
-    const std::string png = table.size() == 1 ? picture_base + ".png" : picture_base + "_" + task + ".png";
-    tooluse::io::save_png(map, png);
-    std::printf("heat map: %s\n\n", png.c_str());
-    if (a.reasons && !failures[task].empty()) {
-      std::printf("Trials that did not succeed:\n\n");
-      for (const auto& f : failures[task]) std::printf("- %s\n", f.c_str());
-      std::printf("\n");
-    }
   }
   return 0;
 }

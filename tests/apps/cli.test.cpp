@@ -280,3 +280,23 @@ TEST_CASE("tooluse trials --resume runs only the trials its file lacks", "[cli][
   }
   std::remove(file.c_str());
 }
+
+TEST_CASE("tooluse report shows outcomes per seed, pairs that differ between seeds, and the truth's verdict", "[cli][skills]") {
+  // a blade and a spatula cutting, two seeds each; the generator's truth says only the blade can cut
+  const std::string phase = R"([{"name":"cut","start":0,"end":1,"reason":"timeout","reached":false,"final_distance":0.02,"ticks":100,"arm_contact_s":0}])";
+  {
+    std::ofstream out("cli_seeds.jsonl");
+    out << R"({"task":"cut","tool":"gen:chef_knife:0","tool_source":"gen:chef_knife:0","container":"block","seed":0,"success":true,"phases":)" << phase << "}\n"
+        << R"({"task":"cut","tool":"gen:chef_knife:0","tool_source":"gen:chef_knife:0","container":"block","seed":1,"success":false,"reason":"glue left","phases":)" << phase << "}\n"
+        << R"({"task":"cut","tool":"gen:spatula:0","tool_source":"gen:spatula:0","container":"block","seed":0,"success":false,"reason":"no blade"})" << '\n'
+        << R"({"task":"cut","tool":"gen:spatula:0","tool_source":"gen:spatula:0","container":"block","seed":1,"success":false,"reason":"no blade"})" << '\n';
+  }
+  const Run r = run("report cli_seeds.jsonl --reasons --picture cli_seeds_map.png");
+  INFO(r.out);
+  REQUIRE(r.exit_code == 0);
+  CHECK_THAT(r.out, Catch::Contains("seed 0 1/2; seed 1 0/2;"));
+  CHECK_THAT(r.out, Catch::Contains("pairs whose outcome differs between seeds: 1 of 2"));
+  CHECK_THAT(r.out, Catch::Contains("- gen:chef_knife:0 / block: seed 0 succeeded; seed 1 failed (glue left);"));
+  CHECK_THAT(r.out, Catch::Contains("where the task is possible, 1 of 2 succeeded (50.0 %; 0 refused before the skill ran)"));
+  CHECK_THAT(r.out, Catch::Contains("where it is not, 2 of 2 did not succeed (2 refused)"));
+}
