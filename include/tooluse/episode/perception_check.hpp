@@ -62,7 +62,7 @@ inline ContainerPerceptionCheck check_container_perception(const EpisodeObject& 
   check.container = object.name;
   check.seed = options.seed;
   check.true_depth = truth.depth;
-  const Eigen::Isometry3d world_T_mesh = standing_at(object.mesh, container_place(options));
+  const Eigen::Isometry3d world_T_mesh = standing_at(object.mesh, container_place(options), container_placement(options).yaw);
   const Points3 cloud_world = world_T_mesh * head_scan(object, robot, options);
   try {
     const perception::ContainerPerception seen = perception::perceive_container(cloud_world, table_container_perception(options.perception));

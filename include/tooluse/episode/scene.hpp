@@ -59,6 +59,11 @@ struct EpisodeOptions {
   double settle_seconds = 1.0;     ///< after the skill, before the verdict
   double record_rate = 50.0;       ///< Hz of the recorded trajectory
   Vector3d container_offset{-0.17, -0.20, 0};  ///< from the table top centre (right of the robot)
+  double container_yaw = 0;  ///< rad the container is turned about the vertical from its mesh's frame
+  /// A scene drawn from the seed: the container turned by up to this much more either way (rad;
+  /// π: any way) and moved by up to `container_offset_spread` (m, x and y) either way.
+  double container_yaw_spread = 0;
+  Eigen::Vector2d container_offset_spread = Eigen::Vector2d::Zero();
   perception::PerceptionOptions perception{};
   ScrapeParameters scrape{};
   ScoopParameters scoop{};

@@ -1,6 +1,13 @@
 #pragma once
 // The bundled scrape as an EpisodeTask type: butter stuck to the tool comes off on the rim.
+#include <cstdio>
+#include <limits>
+#include <numbers>
+#include <optional>
+#include <utility>
+
 #include "tooluse/episode/task.hpp"
+#include "tooluse/geometry/pool.hpp"
 #include "tooluse/skills/scrape.hpp"
 
 namespace tooluse::episode {
@@ -39,13 +46,49 @@ struct Scrape {
     scene.head_width = stage.action_part().extent(1);
     return skills::make_scrape<N>(stage.robot.chain, stage.held, scene, stage.root_T_hand() * stage.held.features.heel.value, p);
   }
+  /// Seen points beyond a rim point that make it no place to scrape on: a handle there takes the
+  /// drag. Noise and a lip leave fewer; a handle seen from the head leaves hundreds.
+  int min_points_beyond = 10;
+
+  /// The rim points to scrape on, in order: the parameters' own, then round the rim either way;
+  /// those with a handle (or anything the camera saw) just beyond them last.
+  std::vector<std::pair<Parameters, std::string>> choices(const Stage& stage, const Parameters& p) const {
+    const perception::ContainerModel& seen = stage.container->model;  // world frame
+    const Vector3d heel = stage.robot_body->world_T_link(stage.robot.hand()) * stage.held.link_T_tool * stage.held.features.heel.value;
+    std::vector<double> turns{0.0};
+    for (const double t : skills::scrape_edge_turns()) turns.push_back(t);
+    std::vector<std::pair<Parameters, std::string>> clear, blocked;
+    for (const double turn : turns) {
+      Parameters other = p;
+      other.edge_turn = p.edge_turn + turn;
+      const int beyond = perception::points_beyond_rim(seen, skills::scrape_edge(seen.rim, heel, other.edge_turn));
+      char what[128];
+      std::snprintf(what, sizeof what, "the rim point %+.0f° round the rim from %s", turn * 180 / std::numbers::pi,
+                    p.edge_turn == 0 ? "the nearest" : "the one set");
+      (beyond < min_points_beyond ? clear : blocked).emplace_back(other, what);
+    }
+    if (!blocked.empty() && !clear.empty())
+      stage.result.warnings.push_back("the camera saw something just beyond " + std::to_string(blocked.size()) + " of the " + std::to_string(turns.size()) +
+                                      " rim points (a handle?): they come last, the first is " + clear.front().second);
+    clear.insert(clear.end(), blocked.begin(), blocked.end());
+    return clear;
+  }
   void step(Stage& stage, Material& material) const { material.butter->update(stage.world); }
   std::vector<Vector3d> material_positions(const Material& material) const { return {material.butter->position()}; }
+  /// Inside: over what the container would hold poured to the brim (its simulated mesh, however
+  /// it is turned; a pan's handle is not inside), within a cell of 4 mm, and not above its top.
   sim::Metric verdict(const Stage& stage, const Material& material) const {
     const ContainerInScene& c = *stage.container;
-    const Vector3d centre = stage.place;
+    const HeightMap map = height_map(c.mesh, 0.004);
+    std::optional<Pool> brim;
+    try {
+      brim = pool_up_to(map, std::numeric_limits<double>::infinity());
+    } catch (const Error&) {  // holds nothing (a board): over its footprint
+    }
+    const Vector3d lo = c.mesh.vertices.rowwise().minCoeff(), hi = c.mesh.vertices.rowwise().maxCoeff();
     return material.butter->inside([&](const Vector3d& p) {
-      return Vector3d(p.x() - centre.x(), p.y() - centre.y(), 0).norm() < c.radius && p.z() > c.bottom && p.z() < c.top + 0.005;
+      const bool over = brim ? brim->covers(map, p.head<2>(), 1) : (p.head<2>().array() > lo.head<2>().array()).all() && (p.head<2>().array() < hi.head<2>().array()).all();
+      return over && p.z() > c.bottom && p.z() < c.top + 0.005;
     });
   }
 };

@@ -87,6 +87,10 @@ inline const std::vector<EpisodeSetting>& episode_settings() {
 
     s.push_back(setting("episode.container_x", "m", "where the container stands: from the table's centre, away from the robot", [](EpisodeOptions& o) -> double& { return o.container_offset.x(); }, -0.5, 0.5));
     s.push_back(setting("episode.container_y", "m", "where the container stands: from the table's centre, to the robot's left", [](EpisodeOptions& o) -> double& { return o.container_offset.y(); }, -0.8, 0.8));
+    s.push_back(setting("episode.container_yaw", "rad", "the container turned about the vertical from its mesh's frame", [](EpisodeOptions& o) -> double& { return o.container_yaw; }, -6.3, 6.3));
+    s.push_back(setting("episode.container_yaw_spread", "rad", "the seed turns the container up to this much more either way (3.1416: any way)", [](EpisodeOptions& o) -> double& { return o.container_yaw_spread; }, 0.0, 3.1416));
+    s.push_back(setting("episode.container_x_spread", "m", "the seed moves the container up to this far either way, away from the robot", [](EpisodeOptions& o) -> double& { return o.container_offset_spread.x(); }, 0.0, 0.5));
+    s.push_back(setting("episode.container_y_spread", "m", "the seed moves the container up to this far either way, to the robot's left", [](EpisodeOptions& o) -> double& { return o.container_offset_spread.y(); }, 0.0, 0.8));
     s.push_back(setting("episode.base_advance", "m", "the base stands this much closer to the table", [](EpisodeOptions& o) -> double& { return o.base_advance; }, 0.0, 0.3));
     s.push_back(setting("episode.max_base_advance", "m", "the base may drive this much closer when a goal is out of reach", [](EpisodeOptions& o) -> double& { return o.max_base_advance; }, 0.0, 0.3));
     s.push_back(setting("episode.reach_margin", "m", "a rehearsed phase ending farther than this from its goal is out of reach (0: no rehearsal)", [](EpisodeOptions& o) -> double& { return o.reach_margin; }, 0.0, 10.0));
@@ -95,6 +99,7 @@ inline const std::vector<EpisodeSetting>& episode_settings() {
     s.push_back(setting("scrape.drag_length", "m", "the drag back over the rim at most", [](EpisodeOptions& o) -> double& { return o.scrape.drag_length; }, 0.0, 2.0));
     s.push_back(setting("scrape.drag_beyond", "m", "how far past the rim the drag carries the action centre", [](EpisodeOptions& o) -> double& { return o.scrape.drag_beyond; }, 0.0, 2.0));
     s.push_back(setting("scrape.tilt", "rad", "tip below heel, so the face meets the rim first", [](EpisodeOptions& o) -> double& { return o.scrape.tilt; }, -1.5, 1.5));
+    s.push_back(setting("scrape.edge_turn", "rad", "about the rim's axis from the rim point nearest the tool to the one scraped on", [](EpisodeOptions& o) -> double& { return o.scrape.edge_turn; }, -3.15, 3.15));
     s.push_back(setting("scrape.flat_tilt", "rad", "the tilt when the tilted head would not fit the aperture", [](EpisodeOptions& o) -> double& { return o.scrape.flat_tilt; }, -1.5, 1.5));
     detail::add_tolerance_settings(s, "scrape", [](EpisodeOptions& o) -> skills::GoalTolerances& { return o.scrape.tolerances; });
     detail::add_stop_settings(s, "scrape.stop", [](EpisodeOptions& o) -> control::StopConditions& { return o.scrape.stop; });

@@ -39,25 +39,26 @@ inline ContainerInScene place_container(Stage& stage, const EpisodeObject& objec
   const EpisodeOptions& options = stage.options;
   const TriangleMesh& cmesh = object.mesh;
   if (cmesh.faces.cols() == 0) throw Refusal("the container needs a mesh for the simulation");
-  const Vector3 lo = cmesh.vertices.rowwise().minCoeff(), hi = cmesh.vertices.rowwise().maxCoeff();
-  if ((hi - lo).maxCoeff() > 2.0) throw Refusal("the container is " + metres((hi - lo).maxCoeff()) + " across: are its units metres?");
+  const Vector3 size = cmesh.vertices.rowwise().maxCoeff() - cmesh.vertices.rowwise().minCoeff();
+  if (size.maxCoeff() > 2.0) throw Refusal("the container is " + metres(size.maxCoeff()) + " across: are its units metres?");
   const Vector3d table_top = stage.world.options().table_top_centre, half_table = 0.5 * stage.world.options().table_size;
   const Vector3d& place = stage.place;
+  ContainerInScene c;
+  c.world_T_container = standing_at(cmesh, place, stage.container_yaw);
+  c.mesh = transformed(cmesh, Eigen::Affine3d(c.world_T_container.matrix()));
+  const Vector3 lo = c.mesh.vertices.rowwise().minCoeff(), hi = c.mesh.vertices.rowwise().maxCoeff();
   if (std::abs(place.x() - table_top.x()) + 0.5 * (hi.x() - lo.x()) > half_table.x() ||
       std::abs(place.y() - table_top.y()) + 0.5 * (hi.y() - lo.y()) > half_table.y())
     throw Refusal("the container (" + metres(hi.x() - lo.x()) + " by " + metres(hi.y() - lo.y()) + ") does not stand on the table where it is placed (" +
-                metres(options.container_offset.x()) + ", " + metres(options.container_offset.y()) + " from the table's centre)");
-  ContainerInScene c;
-  c.world_T_container = standing_at(cmesh, place);
+                metres(place.x() - table_top.x()) + ", " + metres(place.y() - table_top.y()) + " from the table's centre)");
   // a dense scan gets the finest clustering (from 4 mm, growing by a quarter) within the budget
   TriangleMesh collision = cmesh;
   for (double cell = 0.004; collision.faces.cols() > options.container_triangle_budget && cell < 0.02; cell *= 1.25)
     collision = cluster_vertices(cmesh, cell);
   c.body = stage.world.add_static_mesh("container", collision, c.world_T_container, {0.5});
-  c.top = place.z() + (hi.z() - lo.z());
+  c.top = hi.z();
   c.bottom = place.z();
   c.radius = 0.5 * std::min(hi.x() - lo.x(), hi.y() - lo.y());
-  c.mesh = transformed(cmesh, Eigen::Affine3d(c.world_T_container.matrix()));
   const Points3 cloud_world =
       object.cloud ? Points3(c.world_T_container * *object.cloud)
                    : scan_mesh(object.scanned ? transformed(*object.scanned, Eigen::Affine3d(c.world_T_container.matrix())) : c.mesh, stage.head_views,
@@ -196,21 +197,18 @@ control::RunnerStatus run_skill(T& task, Stage& stage, typename T::Material& mat
   return status;
 }
 
-/// The task's parameters with the approach lowered as far as the arm needs, or why not: a goal
-/// the arm cannot reach is said before the material is touched, not found by a timeout. Only the
-/// approach above the target is a free choice: it comes down to a half and a quarter of its
-/// height before the skill is refused (a tall pitcher's rim is reachable, 20 cm over it is not).
+/// `parameters` with the approach lowered as far as the arm needs, or why not. The approach
+/// comes down to a half and a quarter of its height (a tall pitcher's rim is reachable, 20 cm
+/// over it is not).
 template <int N, class T>
-std::variant<typename T::Parameters, std::string> reachable_parameters(const T& task, const Stage& stage, const typename T::Material& material) {
-  typename T::Parameters parameters = task.parameters();
-  const EpisodeOptions& options = stage.options;
-  if (options.replay || !(options.reach_margin > 0)) return parameters;
+std::variant<typename T::Parameters, Unreachable> with_reachable_approach(const T& task, const Stage& stage, const typename T::Material& material,
+                                                                           typename T::Parameters parameters) {
   const double height = parameters.above_height;
   const Eigen::Matrix<double, N, 1> q = stage.robot_body->positions();
   std::optional<Unreachable> why;
   for (const double fraction : {1.0, 0.5, 0.25}) {
     parameters.above_height = fraction * height;
-    why = out_of_reach<N>(task.template skill<N>(stage, material, parameters), q, options.max_sim_seconds, options.reach_margin);
+    why = out_of_reach<N>(task.template skill<N>(stage, material, parameters), q, stage.options.max_sim_seconds, stage.options.reach_margin);
     if (!why) {
       if (fraction < 1)
         stage.result.warnings.push_back("the approach goes " + metres(parameters.above_height) + " above the target, not " + metres(height) +
@@ -219,8 +217,32 @@ std::variant<typename T::Parameters, std::string> reachable_parameters(const T& 
     }
     if (why->phase != "above") break;
   }
+  return *why;
+}
+
+/// The task's parameters as far as the arm needs them changed, or why not: a goal the arm cannot
+/// reach is said before the material is touched, not found by a timeout. The task's choices (its
+/// parameters alone if it has none) are rehearsed in order; each may lower its approach.
+template <int N, class T>
+std::variant<typename T::Parameters, std::string> reachable_parameters(const T& task, const Stage& stage, const typename T::Material& material) {
+  const EpisodeOptions& options = stage.options;
+  if (options.replay) return task.parameters();
+  std::vector<std::pair<typename T::Parameters, std::string>> choices{{task.parameters(), ""}};
+  if constexpr (requires { task.choices(stage, task.parameters()); }) choices = task.choices(stage, task.parameters());
+  if (choices.empty()) throw Error(std::string(task.name()) + ": the task offers no choice of goals");
+  if (!(options.reach_margin > 0)) return choices.front().first;
+  std::optional<Unreachable> first;
+  for (std::size_t k = 0; k < choices.size(); ++k) {
+    auto chosen = with_reachable_approach<N>(task, stage, material, choices[k].first);
+    if (auto* p = std::get_if<typename T::Parameters>(&chosen)) {
+      if (first) stage.result.warnings.push_back("the skill uses " + choices[k].second + ": with the first choice, " + first->reason);
+      return *p;
+    }
+    if (!first) first = std::get<Unreachable>(chosen);
+  }
   stage.result.out_of_reach = true;
-  return why->reason;
+  if (choices.size() == 1) return first->reason;
+  return first->reason + " (and so are the other " + std::to_string(choices.size() - 1) + " choices)";
 }
 
 /// The verdict in words: the metric against its threshold, or the phase that did not end.
@@ -262,7 +284,9 @@ void simulate_here(T& task, const RobotSetup& robot, const EpisodeObject& tool_o
   const Vector3d table_top = world.options().table_top_centre;
   result.table_top_centre = table_top;
   result.table_size = world.options().table_size;
-  stage.place = table_top + options.container_offset;  // container_place(options), in this world
+  const ContainerPlacement placement = container_placement(options);
+  stage.place = table_top + placement.offset;  // container_place(options), in this world
+  stage.container_yaw = placement.yaw;
   stage.root_T_world = robot.world_T_root.inverse();
   stage.head_views = options.scan.head(robot.world_p_camera, stage.place);
 

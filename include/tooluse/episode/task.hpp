@@ -20,6 +20,10 @@
 //   double settle_seconds(const Stage&, const Material&) const            stillness before the skill (1 s)
 //   void after_settle(Stage&, Material&)                                  e.g. look at the material again
 //   void step(Stage&, Material&)                                          before every physics step
+//   std::vector<std::pair<Parameters, std::string>> choices(const Stage&, const Parameters&) const
+//                                        the skill's free goals (which rim point), each with what
+//                                        it is in words, best first: the first the rehearsal
+//                                        finds within reach is used (default: the parameters)
 //   Eigen::Isometry3d link_T_tool(const perception::ToolFeatures&) const  the grasp (default: the
 //                                                                         perceived grasp frame in the gripper)
 // `EpisodeTask<T, N>` checks the required part; examples/08_pour.cpp writes one from scratch.
@@ -63,6 +67,7 @@ struct Stage {
   const EpisodeOptions& options;
   EpisodeResult& result;                  ///< warnings and counts the task may add to
   Vector3d place = Vector3d::Zero();      ///< world: where the container (or material) stands on the table
+  double container_yaw = 0;               ///< rad the container stands turned about the vertical from its mesh's frame
   std::vector<Eigen::Isometry3d> head_views;  ///< the head camera's poses, world frame
   Eigen::Isometry3d root_T_world = Eigen::Isometry3d::Identity();  ///< world → the chain's root (goals are in the root frame)
   perception::ToolPerception tool;        ///< tool frame

@@ -87,6 +87,15 @@ struct Pool {
   double hidden_volume = 0;  ///< m^3 of it under an overhang, not seen from above (0 from the map alone)
   double area = 0;     ///< m^2 of the surface at `level`
   Eigen::Vector2d centroid = Eigen::Vector2d::Zero();  ///< of that surface
+  std::vector<int> cells;  ///< the height map's cells (j·nx + i) under that surface
+
+  /// Whether (x, y) lies over the surface, or within `margin` cells of it.
+  bool covers(const HeightMap& map, const Eigen::Vector2d& xy, int margin = 0) const {
+    const int i = static_cast<int>(std::lround((xy.x() - map.origin.x()) / map.cell)), j = static_cast<int>(std::lround((xy.y() - map.origin.y()) / map.cell));
+    for (const int c : cells)
+      if (std::abs(c % map.nx - i) <= margin && std::abs(c / map.nx - j) <= margin) return true;
+    return false;
+  }
 };
 
 namespace detail {
@@ -152,6 +161,7 @@ inline Pool pool_up_to(const HeightMap& map, double level) {
     pool.centroid += cell_area * map.centre(i, j);
   }
   pool.centroid /= pool.area;
+  pool.cells = std::move(cells);
   return pool;
 }
 

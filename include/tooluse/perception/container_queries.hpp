@@ -50,6 +50,32 @@ inline std::optional<double> contents_depth(const ContainerModel& container, con
   return -percentile(std::move(heights), 0.5);
 }
 
+/// The seen points that stand out beyond the rim at `edge` (a handle, a spout): farther out than
+/// `clearance` past it, at most `reach`, within `half_width` to either side of the outward
+/// direction and from `below` under the rim's plane to `above` over it. A wall up to 1 cm thick
+/// and a flared lip stay within the 1.5 cm clearance; the outer wall of a belly wider than the
+/// mouth lies lower than 1.5 cm.
+struct BeyondRim {
+  double clearance = 0.015, reach = 0.06, half_width = 0.03, below = 0.015, above = 0.03;
+};
+inline int points_beyond_rim(const ContainerModel& container, const Vector3& edge, const BeyondRim& box = {}) {
+  if (!edge.allFinite()) throw Error("points_beyond_rim: the edge point must be finite");
+  const Rim& r = container.rim;
+  const Vector3 up = r.normal.normalized();
+  Vector3 out = edge - r.centre;
+  out -= out.dot(up) * up;
+  if (out.norm() < 1e-9) return 0;
+  out.normalize();
+  const Vector3 side = up.cross(out);
+  int count = 0;
+  for (Eigen::Index i = 0; i < container.points.cols(); ++i) {
+    const Vector3 d = container.points.col(i) - edge;
+    const double along = d.dot(out), h = d.dot(up);
+    count += along > box.clearance && along < box.reach && std::abs(d.dot(side)) < box.half_width && h > -box.below && h < box.above;
+  }
+  return count;
+}
+
 /// The rim point nearest `query` (measured in the rim's plane; any point works, inside or out).
 inline Vector3 edge_point(const ContainerModel& container, const Vector3& query) {
   if (!query.allFinite()) throw Error("edge_point query must be finite");

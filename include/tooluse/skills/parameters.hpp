@@ -42,6 +42,10 @@ struct ScrapeParameters {
   double tilt = 15.0 * std::numbers::pi / 180;  ///< tip below heel, so the face meets the rim first
   /// Used instead of `tilt` when the tilted head would not fit the aperture (see scrape_tilt).
   double flat_tilt = 0.0;
+  /// rad about the rim's axis, from the rim point nearest the tool to the one it scrapes on
+  /// (positive counter-clockwise seen from above). An episode tries other turns when this one
+  /// is out of the arm's reach (`scrape_edge_turns`).
+  double edge_turn = 0.0;
   GoalTolerances tolerances{.position = 0.007};
   control::StopConditions stop{.twist_threshold = 0.002, .activation_distance = 0.15, .timeout_seconds = 30.0};
 };

@@ -1,8 +1,8 @@
 #pragma once
 // Scrape: material stuck to the tool's face is wiped off on a container's rim. The tool's heel
-// goes above the rim point nearest to it, down onto the rim, then is dragged back along the
-// tool's own major axis so that the face slides over the rim and the rim pushes the material
-// off towards the tip, into the container.
+// goes above the rim point nearest to it (or one turned from it about the rim's axis), down
+// onto the rim, then is dragged back along the tool's own major axis so that the face slides
+// over the rim and the rim pushes the material off towards the tip, into the container.
 //
 // Beyond the published skill: the edge point is on the rim the container perception measured
 // (not the top of a fitted superparaboloid), the drag follows the tool's axis as it points
@@ -31,6 +31,24 @@ inline double scrape_tilt(const perception::Rim& rim, double head_length, double
   return corner < r - depth ? p.tilt : p.flat_tilt;
 }
 
+/// The turns from the nearest rim point an episode tries when that one is out of reach: `step`
+/// either way, then twice as far, round to the far side (30°: ±30°, ±60° … 180°).
+inline std::vector<double> scrape_edge_turns(double step = std::numbers::pi / 6) {
+  std::vector<double> turns;
+  if (!(step > 0) || !std::isfinite(step)) throw Error("scrape: the step between rim points must be positive");
+  for (double t = step; t < std::numbers::pi - 1e-9; t += step) turns.insert(turns.end(), {t, -t});
+  turns.push_back(std::numbers::pi);
+  return turns;
+}
+
+/// The rim point the scrape goes to: the one nearest the heel, turned by `edge_turn` about the
+/// rim's axis (any one frame for all three).
+inline Vector3d scrape_edge(const perception::Rim& rim, const Vector3d& p_heel, double edge_turn) {
+  perception::ContainerModel container;
+  container.rim = rim;
+  return perception::edge_point(container, rim.centre + Eigen::AngleAxisd(edge_turn, rim.normal.normalized()) * (p_heel - rim.centre));
+}
+
 template <int N>
 auto make_scrape(const kinematics::Chain& chain, const ToolInHand& tool, const ScrapeScene& scene,
                  const Vector3d& root_p_heel_now, const ScrapeParameters& p = {}) {
@@ -39,9 +57,7 @@ auto make_scrape(const kinematics::Chain& chain, const ToolInHand& tool, const S
   detail::check_finite(root_p_heel_now, "scrape: the heel's position");
   if (!(scene.rim.radius() > 0)) throw Error("scrape: the container's rim has no radius");
 
-  perception::ContainerModel container;
-  container.rim = scene.rim;
-  const Vector3d edge = perception::edge_point(container, root_p_heel_now);
+  const Vector3d edge = scrape_edge(scene.rim, root_p_heel_now, p.edge_turn);
   const Vector3d inwards = horizontal(scene.rim.centre - edge);
   const auto& f = tool.features;
   const double tilt = scrape_tilt(scene.rim, head_length(f), scene.head_width, p);
