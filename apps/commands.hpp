@@ -29,7 +29,12 @@ struct PerceptionEvalArguments {
   int jobs = 1;
 };
 
+struct CorpusArguments {
+  std::string tools, containers, out;
+};
+
 int run_perception_eval_command(const PerceptionEvalArguments& arguments);
+int run_corpus_command(const CorpusArguments& arguments);
 int run_episode_command(const RunArguments& arguments);
 int run_trials_command(const TrialsArguments& arguments);
 int run_report_command(const ReportArguments& arguments);

@@ -464,7 +464,8 @@ void print_seed_agreement(const std::vector<const TrialRecord*>& trials, bool re
   std::printf("Per seed:");
   for (const auto& [seed, sn] : per_seed) std::printf(" seed %d %d/%d;", seed, sn.first, sn.second);
   std::vector<std::string> flips;
-  for (const auto& [pair, runs] : pairs) {
+  for (auto& [pair, runs] : pairs) {
+    std::stable_sort(runs.begin(), runs.end(), [](const TrialRecord* a, const TrialRecord* b) { return *a->seed < *b->seed; });
     const bool first = runs.front()->result.success;
     const bool all_same = std::all_of(runs.begin(), runs.end(), [first](const TrialRecord* r) { return r->result.success == first; });
     if (all_same) continue;
@@ -655,5 +656,74 @@ int run_perception_eval_command(const PerceptionEvalArguments& a) {
                   c.opening_error_deg, 1000 * c.rim_centre_error, 1000 * c.depth_error, 1000 * c.true_depth,
                   c.bottom_seen ? "" : (" (bottom hidden, bound " + std::to_string(std::lround(1000 * c.depth_bound)) + " mm)").c_str());
   }
+  return 0;
+}
+
+namespace {
+
+nlohmann::json vector_json(const tooluse::Vector3& v) { return {v.x(), v.y(), v.z()}; }
+
+nlohmann::json defects_json(const tooluse::ScanDefects& d) {
+  return {{"single_layer", d.single_layer}, {"holes", d.holes},           {"hole_radius", d.hole_radius}, {"underside_missing", d.underside_missing},
+          {"rim_raggedness", d.rim_raggedness}, {"noise", d.noise}, {"flaps", d.flaps}};
+}
+
+nlohmann::json truth_json(const tooluse::ContainerTruth& t) {
+  return {{"opening_axis", vector_json(t.opening_axis)}, {"rim_centre", vector_json(t.rim_centre)}, {"rim_radius", t.rim_radius},
+          {"mouth_radius", t.mouth_radius},             {"depth", t.depth}};
+}
+
+nlohmann::json truth_json(const tooluse::ProceduralTool& tool) {
+  const tooluse::ToolTruth& t = tool.truth;
+  nlohmann::json j{{"grasp_point", vector_json(t.grasp_point)}, {"handle_axis", vector_json(t.handle_axis)}, {"tip", vector_json(t.tip)},
+                   {"heel", vector_json(t.heel)},               {"action_centre", vector_json(t.action_centre)},
+                   {"head_width", tooluse::head_width(tool)},   {"scrape", t.scrape}, {"scoop", t.scoop}, {"cut", t.cut}};
+  if (t.face_normal) j["face_normal"] = vector_json(*t.face_normal);
+  if (t.scoop_up) j["scoop_up"] = vector_json(*t.scoop_up);
+  if (t.blade_point) j["blade_point"] = vector_json(*t.blade_point);
+  if (t.blade_direction) j["blade_direction"] = vector_json(*t.blade_direction);
+  if (t.edge_down) j["edge_down"] = vector_json(*t.edge_down);
+  return j;
+}
+
+/// gen:bowl:17 → gen_bowl_17, a file name on every system.
+std::string file_stem(std::string name) {
+  std::replace(name.begin(), name.end(), ':', '_');
+  return name;
+}
+
+template <class Generated>
+void write_generated(const fs::path& dir, const std::string& name, const Generated& g, nlohmann::json truth) {
+  const std::string stem = file_stem(name);
+  tooluse::write_ply((dir / (stem + ".ply")).string(), g.shape.object.mesh());
+  tooluse::write_ply((dir / (stem + ".scan.ply")).string(), g.scanned);
+  nlohmann::json j{{"name", name}, {"mesh", stem + ".ply"}, {"scan", stem + ".scan.ply"}, {"truth", std::move(truth)}, {"defects", defects_json(g.defects)}};
+  std::ofstream((dir / (stem + ".json")).string()) << j.dump(2) << '\n';
+}
+
+}  // namespace
+
+int run_corpus_command(const CorpusArguments& a) {
+  if (a.tools.empty() && a.containers.empty()) throw tooluse::Error("corpus: give --tools or --containers (gen:KIND:A-B, gen:all:A-B)");
+  const fs::path dir(a.out);
+  fs::create_directories(dir);
+  int written = 0;
+  for (const auto& [list, tool] : {std::pair{a.tools, true}, std::pair{a.containers, false}}) {
+    if (list.empty()) continue;
+    for (const auto& name : expand_sources(list, tool)) {
+      const auto gen = tooluse::parse_corpus_name(name);
+      if (!gen) throw tooluse::Error("corpus: '" + name + "' is not a generated object (gen:KIND:INDEX)");
+      if (tool) {
+        const tooluse::GeneratedTool g = tooluse::corpus_tool(*gen);
+        write_generated(dir, name, g, truth_json(g.shape));
+      } else {
+        const tooluse::GeneratedContainer g = tooluse::corpus_container(*gen);
+        write_generated(dir, name, g, truth_json(g.shape.truth));
+      }
+      ++written;
+    }
+  }
+  std::printf("wrote %d objects to %s: NAME.ply (the body the simulation holds), NAME.scan.ply (what the camera sees), NAME.json (truth, defects)\n",
+              written, dir.string().c_str());
   return 0;
 }

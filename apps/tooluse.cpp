@@ -10,6 +10,8 @@
 //                  [--set NAME=VALUE]...
 //   tooluse settings [--task T] [--markdown]
 //   tooluse report F.jsonl... [--picture HEAT.png] [--reasons]
+//   tooluse eval-perception [--containers LIST] [--seeds K] [--jobs J] [--out F.jsonl]
+//   tooluse corpus [--tools LIST] [--containers LIST] --out DIR
 // CLOUD is a PLY, PCD or XYZ file in metres, kitchen:NAME for a bundled procedural object or
 // gen:KIND:INDEX for a generated one
 // (scanned by the simulated depth camera, or sampled whole with --complete).
@@ -214,6 +216,12 @@ int main(int argc, char** argv) {
   eval->add_option("--jobs", ea.jobs, "scans at once")->capture_default_str();
   eval->add_option("--set", ea.settings, "NAME=VALUE: change one of the episode's options (tooluse settings lists them)");
 
+  auto* corpus = app.add_subcommand("corpus", "write generated objects as meshes (clean and as scanned) with their truth");
+  CorpusArguments ca;
+  corpus->add_option("--tools", ca.tools, "generated tools: gen:KIND:INDEX, gen:KIND:A-B, gen:all:A-B");
+  corpus->add_option("--containers", ca.containers, "generated containers, the same way");
+  corpus->add_option("--out", ca.out, "the folder to write into")->required();
+
   auto* settings = app.add_subcommand("settings", "the options --set can change: name, default value, unit, range, meaning");
   std::string settings_task;
   bool settings_markdown = false;
@@ -250,6 +258,7 @@ int main(int argc, char** argv) {
     if (run->parsed()) return run_episode_command(ra);
     if (trials->parsed()) return run_trials_command(ta);
     if (eval->parsed()) return run_perception_eval_command(ea);
+    if (corpus->parsed()) return run_corpus_command(ca);
     if (report->parsed()) return run_report_command(rep);
     if (settings->parsed()) return run_settings_command(settings_task, settings_markdown);
     if (fit->parsed()) return run_fit(cloud_path, model, json, surface, seed);

@@ -9,7 +9,9 @@
 #   RESUME=1 bash scripts/results.sh --run ycb-scoop   # go on with the shards of a sweep cut short
 #
 # Sweeps: kitchen-cut, kitchen-scrape, kitchen-scoop (every bundled tool and container), ycb-cut,
-# ycb-scrape, ycb-scoop (the YCB tools with the YCB, pan and bundled containers; needs the assets).
+# ycb-scrape, ycb-scoop (the YCB tools with the YCB, pan and bundled containers; needs the assets);
+# gen-scrape-varied (generated tools and containers, each container turned any way by the seed;
+# run it with SEEDS=3).
 # Perception checks (`tooluse eval-perception`, a table each): perception-dev (the generated
 # containers 0-33 of every kind), perception-heldout (100-199), three scan seeds each.
 # CLI (default build/apps/tooluse) is the program, SEEDS (default 1) the seeds per pair.
@@ -23,6 +25,9 @@ Y="$A/ycb"
 ycb_tools="$Y/030_fork/google_16k/textured.obj,$Y/031_spoon/google_16k/textured.obj,$Y/032_knife/google_16k/textured.obj,$Y/033_spatula/google_16k/textured.obj"
 ycb_containers="$Y/024_bowl/google_16k/textured.obj,$Y/025_mug/google_16k/textured.obj,$Y/029_plate/google_16k/textured.obj,$Y/019_pitcher_base/google_16k/textured.obj,$A/pan_tefal/pan_tefal.obj,kitchen"
 
+gen_scrape_tools="gen:spatula:0-1,gen:turner:0,gen:scraper:0,gen:chef_knife:0,gen:serving_spoon:0"
+gen_containers="gen:bowl:0-1,gen:pan:0-1,gen:pot:0,gen:mug:0,gen:cup:0,gen:bucket:0,gen:dish:0,gen:plate:0"
+
 sweep_arguments() {  # NAME → the trials arguments
   case "$1" in
     kitchen-cut) echo "--task cut --tools kitchen" ;;
@@ -31,6 +36,7 @@ sweep_arguments() {  # NAME → the trials arguments
     ycb-cut) echo "--task cut --tools $ycb_tools" ;;
     ycb-scrape) echo "--task scrape --tools $ycb_tools --containers $ycb_containers" ;;
     ycb-scoop) echo "--task scoop --tools $ycb_tools --containers $ycb_containers" ;;
+    gen-scrape-varied) echo "--task scrape --tools $gen_scrape_tools --containers $gen_containers --set episode.container_yaw_spread=3.1416" ;;
     *) echo "scripts/results.sh: no sweep '$1'" >&2; exit 2 ;;
   esac
 }

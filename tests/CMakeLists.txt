@@ -41,8 +41,9 @@ tooluse_add_test(NAME test_perception_tools SOURCES perception/tool_features.tes
 tooluse_add_test(NAME test_perception_containers SOURCES perception/container_features.test.cpp LINK ${TOOLUSE_PIPELINE_LIB})
 tooluse_add_test(NAME test_perception_assets SOURCES perception/ycb.test.cpp LINK ${TOOLUSE_PIPELINE_LIB} tooluse::mesh ASSETS)
 tooluse_add_test(NAME test_episode SOURCES episode/episode.test.cpp episode/outputs.test.cpp episode/robot.test.cpp episode/perception_check.test.cpp
-                 LINK ${TOOLUSE_PIPELINE_LIB})
-if(NOT TOOLUSE_SANITIZE)  # test_episode covers the same code under the sanitizers; these add heavier meshes
+                 episode/scenes.test.cpp LINK ${TOOLUSE_PIPELINE_LIB})
+if(NOT TOOLUSE_SANITIZE)  # test_episode covers the same code under the sanitizers; these add heavier meshes and scenes
+  tooluse_add_test(NAME test_episode_scenes SOURCES episode/scene_episodes.test.cpp LINK ${TOOLUSE_PIPELINE_LIB})
   tooluse_add_test(NAME test_episode_assets SOURCES episode/ycb_episodes.test.cpp episode/real_pr2_setup.test.cpp LINK ${TOOLUSE_PIPELINE_LIB} tooluse::mesh ASSETS)
 endif()
 

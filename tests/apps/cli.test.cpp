@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "tooluse/geometry/corpus.hpp"
 #include "tooluse/superquadric/sampling.hpp"
 
 namespace sq = tooluse::superquadric;
@@ -299,4 +300,28 @@ TEST_CASE("tooluse report shows outcomes per seed, pairs that differ between see
   CHECK_THAT(r.out, Catch::Contains("- gen:chef_knife:0 / block: seed 0 succeeded; seed 1 failed (glue left);"));
   CHECK_THAT(r.out, Catch::Contains("where the task is possible, 1 of 2 succeeded (50.0 %; 0 refused before the skill ran)"));
   CHECK_THAT(r.out, Catch::Contains("where it is not, 2 of 2 did not succeed (2 refused)"));
+}
+
+TEST_CASE("tooluse corpus writes generated objects, clean and as scanned, with their truth", "[cli][corpus]") {
+  std::filesystem::remove_all("cli_corpus");
+  const Run r = run("corpus --tools gen:spatula:0 --containers gen:bowl:3-4 --out cli_corpus");
+  INFO(r.out);
+  REQUIRE(r.exit_code == 0);
+  CHECK_THAT(r.out, Catch::Contains("wrote 3 objects"));
+  for (const std::string stem : {"gen_spatula_0", "gen_bowl_3", "gen_bowl_4"})
+    for (const std::string ext : {".ply", ".scan.ply", ".json"}) CHECK(std::filesystem::exists("cli_corpus/" + stem + ext));
+  // the files hold the generator's own mesh and truth
+  const tooluse::GeneratedContainer bowl = tooluse::corpus_container(*tooluse::parse_corpus_name("gen:bowl:3"));
+  std::ifstream json_file("cli_corpus/gen_bowl_3.json");
+  const auto j = nlohmann::json::parse(json_file);
+  CHECK(j["truth"]["depth"].get<double>() == bowl.shape.truth.depth);
+  CHECK(j["truth"]["rim_radius"].get<double>() == bowl.shape.truth.rim_radius);
+  std::ifstream ply("cli_corpus/gen_bowl_3.ply");
+  std::string line, vertices;
+  while (std::getline(ply, line) && line != "end_header")
+    if (line.rfind("element vertex ", 0) == 0) vertices = line.substr(15);
+  CHECK(vertices == std::to_string(bowl.shape.object.mesh().vertices.cols()));
+  const Run bad = run("corpus --containers bowl --out cli_corpus");
+  CHECK(bad.exit_code == 1);
+  CHECK_THAT(bad.out, Catch::Contains("'bowl' is not a generated object"));
 }

@@ -48,7 +48,7 @@ struct Scrape {
   }
   /// Seen points beyond a rim point that make it no place to scrape on: a handle there takes the
   /// drag. Noise and a lip leave fewer; a handle seen from the head leaves hundreds.
-  int min_points_beyond = 10;
+  int min_points_beyond = 5;
 
   /// The rim points to scrape on, in order: the parameters' own, then round the rim either way;
   /// those with a handle (or anything the camera saw) just beyond them last.

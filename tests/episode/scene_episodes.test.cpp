@@ -1,0 +1,44 @@
+// Episodes in scenes unlike the default one: a long-handled pan turned with its handle towards
+// the arm, a wide bowl beyond the arm's reach.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <numbers>
+
+#include "tooluse/episode/episode.hpp"
+#include "tooluse/episode/robot.hpp"
+#include "tooluse/geometry/corpus.hpp"
+
+using namespace tooluse;
+
+TEST_CASE("a long-handled pan turned with its handle towards the arm is scraped on a rim point away from the handle", "[skills][sim][corpus]") {
+  const std::string name = "gen:pan:1";
+  const GeneratedContainer truth = corpus_container(*parse_corpus_name(name));
+  episode::EpisodeOptions o;
+  o.container_yaw = std::numbers::pi;
+  const auto r = episode::run_episode(Task::scrape, episode::kitchen_tool_object("gen:spatula:0"), episode::kitchen_container_object(name), o);
+  INFO(r.reason);
+  for (const auto& w : r.warnings) INFO(w);
+  CHECK(r.success);
+  // the handle's direction from the truth: the clean mesh's point farthest from the rim's centre
+  const TriangleMesh mesh = truth.shape.object.mesh();
+  Eigen::Index far = 0;
+  for (Eigen::Index v = 0; v < mesh.vertices.cols(); ++v)
+    if ((mesh.vertices.col(v) - truth.shape.truth.rim_centre).head<2>().norm() > (mesh.vertices.col(far) - truth.shape.truth.rim_centre).head<2>().norm()) far = v;
+  const Eigen::Vector3d handle = r.world_T_container.linear() * (mesh.vertices.col(far) - truth.shape.truth.rim_centre);
+  REQUIRE(r.goals.size() == 3);
+  const Eigen::Vector3d edge = episode::bundled_pr2().world_T_root * r.goals[1].target;
+  const Eigen::Vector3d out = edge - r.world_T_container * truth.shape.truth.rim_centre;
+  const double angle = std::acos(out.head<2>().normalized().dot(handle.head<2>().normalized())) * 180 / std::numbers::pi;
+  INFO("the rim point scraped on is " << angle << "° round the rim from the handle");
+  CHECK(angle > 20);
+}
+
+TEST_CASE("a wide bowl beyond the arm's reach is scraped into from a base driven closer", "[skills][sim][corpus]") {
+  episode::EpisodeOptions o;
+  o.container_offset = {0.28, -0.20, 0};  // gen:bowl:7 (35 cm across) 1.23 m ahead
+  const auto r = episode::run_episode(Task::scrape, episode::kitchen_tool_object("gen:spatula:0"), episode::kitchen_container_object("gen:bowl:7"), o);
+  INFO(r.reason);
+  CHECK(r.success);
+  CHECK(r.base_advance > 0);
+  CHECK_FALSE(r.out_of_reach);
+}
