@@ -1,9 +1,12 @@
 #pragma once
 // The bundled scoop as an EpisodeTask type: grains poured into a container are scooped out.
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <utility>
+#include <vector>
 
 #include "tooluse/episode/rehearsal.hpp"
 #include "tooluse/episode/task.hpp"
@@ -102,8 +105,21 @@ struct Scoop {
     if (scene.depth_is_lower_bound) scene.depth_bound = perception::depth_bound(seen);
     scene.head_depth = stage.action_part().extent(2);
     scene.bowl_depth = stage.action_part().cavity.max_depth;
-    scene.far_direction = skills::horizontal(scene.rim.centre - stage.shoulder_in(stage.root_T_world));
+    scene.far_direction = Eigen::AngleAxisd(p.direction_turn, Vector3d::UnitZ()) * skills::horizontal(scene.rim.centre - stage.shoulder_in(stage.root_T_world));
     return skills::make_scoop<N>(stage.robot.chain, stage.held, scene, p);
+  }
+  /// The ways to sweep, in order: away from the shoulder (turned by the parameters' own), then
+  /// 30° steps either way up to a right angle (a pan's handle or the arm's reach in the way).
+  std::vector<std::pair<Parameters, std::string>> choices(const Stage&, const Parameters& p) const {
+    std::vector<std::pair<Parameters, std::string>> out{{p, "the sweep away from the shoulder"}};
+    for (const double degrees : {30.0, -30.0, 60.0, -60.0, 90.0, -90.0}) {
+      Parameters other = p;
+      other.direction_turn = p.direction_turn + degrees * std::numbers::pi / 180;
+      char what[96];
+      std::snprintf(what, sizeof what, "the sweep turned %+.0f° from away from the shoulder", degrees);
+      out.emplace_back(other, what);
+    }
+    return out;
   }
   /// Grains at rest away from the tool and the arm are frozen until those come near
   /// (grains.rest_speed > 0; Grains::freeze_at_rest).

@@ -118,6 +118,7 @@ inline const std::vector<EpisodeSetting>& episode_settings() {
     s.push_back(setting("scoop.wall_clearance", "m", "kept between the head's ends and the rim (a narrow container shortens the sweep for it)", [](EpisodeOptions& o) -> double& { return o.scoop.wall_clearance; }, 0.0, 0.1));
     s.push_back(setting("scoop.min_sweep", "m", "sweep a narrow container must leave the head, or the scoop is refused", [](EpisodeOptions& o) -> double& { return o.scoop.min_sweep; }, 0.0, 1.0));
     s.push_back(setting("scoop.min_depth", "m", "insertion below which scooping is refused", [](EpisodeOptions& o) -> double& { return o.scoop.min_depth; }, 0.0, 1.0));
+    s.push_back(setting("scoop.direction_turn", "rad", "about the vertical from away-from-the-shoulder to the way the scoop sweeps", [](EpisodeOptions& o) -> double& { return o.scoop.direction_turn; }, -3.15, 3.15));
     detail::add_tolerance_settings(s, "scoop", [](EpisodeOptions& o) -> skills::GoalTolerances& { return o.scoop.tolerances; });
     detail::add_stop_settings(s, "scoop.above", [](EpisodeOptions& o) -> control::StopConditions& { return o.scoop.above; });
     detail::add_stop_settings(s, "scoop.insert", [](EpisodeOptions& o) -> control::StopConditions& { return o.scoop.insert; });

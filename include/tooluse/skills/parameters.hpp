@@ -65,6 +65,10 @@ struct ScoopParameters {
   double immersion = 0.03;         ///< m the bowl's centre goes below the contents' surface, when it is seen
   double wall_clearance = 0.005;   ///< m kept between the head's ends and the rim
   double min_sweep = 0.025;        ///< m of sweep a narrow container must leave (the bundled spoon in the bundled mug, 1.9 cm: none lifted)
+  /// rad about the vertical, from away-from-the-shoulder to the way the scoop sweeps (positive
+  /// counter-clockwise seen from above). An episode tries other turns when this one is out of
+  /// the arm's reach.
+  double direction_turn = 0.0;
   GoalTolerances tolerances{.position = 0.005};
   control::StopConditions above{.twist_threshold = 0.02, .activation_distance = 0.15, .on_contact = true, .timeout_seconds = 30.0};
   // the published 0.03 ends a unit-gain approach 3 cm short, above a shallow material
