@@ -371,17 +371,23 @@ std::optional<bool> truth_says_possible(tooluse::Task task, const std::string& t
   static std::map<std::string, std::optional<tooluse::ContainerTruth>> containers;
   if (!tools.count(tool)) {
     const auto names = tooluse::kitchen_tool_names();
-    if (const auto gen = tooluse::parse_corpus_name(tool)) tools[tool] = tooluse::corpus_tool(*gen).shape;
-    else if (std::find(names.begin(), names.end(), tool) != names.end()) tools[tool] = tooluse::kitchen_tool(tool);
-    else tools[tool] = std::nullopt;
+    tools[tool] = std::nullopt;
+    try {  // a generated kind this build does not know has no truth here
+      if (const auto gen = tooluse::parse_corpus_name(tool)) tools[tool] = tooluse::corpus_tool(*gen).shape;
+      else if (std::find(names.begin(), names.end(), tool) != names.end()) tools[tool] = tooluse::kitchen_tool(tool);
+    } catch (const tooluse::Error&) {
+    }
   }
   if (!tools[tool]) return std::nullopt;
   if (task == tooluse::Task::cut) return tooluse::task_possible(task, *tools[tool], nullptr);
   if (!containers.count(container)) {
     const auto names = tooluse::kitchen_container_names();
-    if (const auto gen = tooluse::parse_corpus_name(container)) containers[container] = tooluse::corpus_container(*gen).shape.truth;
-    else if (std::find(names.begin(), names.end(), container) != names.end()) containers[container] = tooluse::kitchen_container(container).truth;
-    else containers[container] = std::nullopt;
+    containers[container] = std::nullopt;
+    try {
+      if (const auto gen = tooluse::parse_corpus_name(container)) containers[container] = tooluse::corpus_container(*gen).shape.truth;
+      else if (std::find(names.begin(), names.end(), container) != names.end()) containers[container] = tooluse::kitchen_container(container).truth;
+    } catch (const tooluse::Error&) {
+    }
   }
   if (!containers[container]) return std::nullopt;
   return tooluse::task_possible(task, *tools[tool], &*containers[container]);

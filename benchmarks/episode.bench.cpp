@@ -45,7 +45,7 @@ void run_default_scene(benchmark::State& state, Task task) {
 
 ep::EpisodeObject ycb(const std::string& folder) {
   const auto path = std::filesystem::path(TOOLUSE_ASSETS_DIR) / "objects" / "ycb" / folder / "google_16k" / "textured.obj";
-  return {folder, tooluse::load_mesh(path), std::nullopt};
+  return {folder, tooluse::load_mesh(path), std::nullopt, std::nullopt};
 }
 
 // Each episode takes seconds: one iteration per repetition, the median of three reported.

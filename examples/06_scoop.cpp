@@ -20,7 +20,7 @@ int main() {
   std::printf("pictures: 06_scoop/ (%zu scenes and goal_distance.png)\n", pictures.size());
 
   // A tray 1.5 cm deep: the same call says why it will not scoop from it.
-  const ep::EpisodeObject tray{"tray", tooluse::make_vessel({{0, 0}, {0.10, 0}, {0.10, 0.015}}, 0.004, 48), std::nullopt};
+  const ep::EpisodeObject tray{"tray", tooluse::make_vessel({{0, 0}, {0.10, 0}, {0.10, 0.015}}, 0.004, 48), std::nullopt, std::nullopt};
   const ep::EpisodeResult refused = ep::run_episode(tooluse::Task::scoop, ladle, tray);
   std::printf("tray: %s (%s)\n", refused.success ? "SUCCESS" : "FAILURE", refused.reason.c_str());
   return r.success && !refused.success ? 0 : 3;

@@ -228,7 +228,7 @@ TEST_CASE("a tool with no part for the task, or a container too shallow, is refu
     CHECK(r.trajectory.empty());  // nothing was run
   }
   SECTION("a tray 1.5 cm deep is too shallow to scoop from") {
-    episode::EpisodeObject tray{"tray", make_vessel({{0, 0}, {0.10, 0}, {0.11, 0.015}}, 0.004, 48), std::nullopt};
+    episode::EpisodeObject tray{"tray", make_vessel({{0, 0}, {0.10, 0}, {0.11, 0.015}}, 0.004, 48), std::nullopt, std::nullopt};
     const auto r = episode::run_episode(Task::scoop, episode::kitchen_tool_object("ladle"), tray);
     CHECK_FALSE(r.success);
     CHECK(r.reason.find("too shallow") != std::string::npos);

@@ -15,7 +15,7 @@ using namespace tooluse;
 namespace {
 episode::EpisodeObject ycb(const std::string& folder) {
   const auto path = std::filesystem::path(TOOLUSE_ASSETS_DIR) / "objects" / "ycb" / folder / "google_16k" / "textured.obj";
-  return {folder, load_mesh(path), std::nullopt};
+  return {folder, load_mesh(path), std::nullopt, std::nullopt};
 }
 }  // namespace
 

@@ -47,7 +47,8 @@ struct Scrape {
     return skills::make_scrape<N>(stage.robot.chain, stage.held, scene, stage.root_T_hand() * stage.held.features.heel.value, p);
   }
   /// Seen points beyond a rim point that make it no place to scrape on: a handle there takes the
-  /// drag. Noise and a lip leave fewer; a handle seen from the head leaves hundreds.
+  /// drag. Of 11 016 rim points of gen:all:0-33 seen from the head (3 seeds, any yaw), 0.3 % of
+  /// those with nothing beyond reach 5; those with a handle beyond have a median of 25.
   int min_points_beyond = 5;
 
   /// The rim points to scrape on, in order: the parameters' own, then round the rim either way;

@@ -89,8 +89,10 @@ struct Pool {
   Eigen::Vector2d centroid = Eigen::Vector2d::Zero();  ///< of that surface
   std::vector<int> cells;  ///< the height map's cells (j·nx + i) under that surface
 
-  /// Whether (x, y) lies over the surface, or within `margin` cells of it.
+  /// Whether (x, y) lies over the surface, or within `margin` cells of it (a point not finite
+  /// never does).
   bool covers(const HeightMap& map, const Eigen::Vector2d& xy, int margin = 0) const {
+    if (!xy.allFinite()) return false;
     const int i = static_cast<int>(std::lround((xy.x() - map.origin.x()) / map.cell)), j = static_cast<int>(std::lround((xy.y() - map.origin.y()) / map.cell));
     for (const int c : cells)
       if (std::abs(c % map.nx - i) <= margin && std::abs(c / map.nx - j) <= margin) return true;
