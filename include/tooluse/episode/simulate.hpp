@@ -58,7 +58,6 @@ inline ContainerInScene place_container(Stage& stage, const EpisodeObject& objec
   c.body = stage.world.add_static_mesh("container", collision, c.world_T_container, {0.5});
   c.top = hi.z();
   c.bottom = place.z();
-  c.radius = 0.5 * std::min(hi.x() - lo.x(), hi.y() - lo.y());
   const Points3 cloud_world =
       object.cloud ? Points3(c.world_T_container * *object.cloud)
                    : scan_mesh(object.scanned ? transformed(*object.scanned, Eigen::Affine3d(c.world_T_container.matrix())) : c.mesh, stage.head_views,

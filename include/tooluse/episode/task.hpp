@@ -56,7 +56,6 @@ struct ContainerInScene {
   Eigen::Isometry3d world_T_container = Eigen::Isometry3d::Identity();  ///< the given mesh's frame
   btRigidBody* body = nullptr;
   double top = 0, bottom = 0;             ///< world z of its highest point and of the table under it
-  double radius = 0;                      ///< half the narrower side of its footprint
   perception::ContainerModel model;       ///< perceived, world frame
 };
 

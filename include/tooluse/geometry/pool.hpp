@@ -211,12 +211,9 @@ inline Pool pool_up_to(const TriangleMesh& mesh, const HeightMap& map, double le
   auto index = [&](int i, int j, int k) { return (static_cast<std::size_t>(k) * ny + static_cast<std::size_t>(j)) * nx + static_cast<std::size_t>(i); };
   auto below_level = [&](int k) { return z0 + k * cell < pool.level; };
   // the seeds: the free voxels over the seen pool's cells, between its floor and its surface
-  std::vector<int> cells;
-  std::vector<char> seen;
-  detail::flood(map, detail::pool_seed(map), pool.level, cells, seen);
   std::vector<char> reached(solid.size(), 0);
   std::vector<std::array<int, 3>> frontier;
-  for (const int c : cells) {
+  for (const int c : pool.cells) {
     const int i = c % map.nx, j = c / map.nx;
     for (int k = 0; k < nz && below_level(k); ++k)
       if (z0 + k * cell > map.at(i, j) + cell && !solid[index(i, j, k)]) {
