@@ -23,7 +23,7 @@ struct ReportArguments {
 };
 
 struct PerceptionEvalArguments {
-  std::string containers = "gen:all:0-33", out;
+  std::string containers, tools, out;  ///< neither: containers gen:all:0-33
   std::vector<std::string> settings;  ///< NAME=VALUE
   int seeds = 3;
   int jobs = 1;

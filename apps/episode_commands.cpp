@@ -22,6 +22,7 @@
 #include "tooluse/episode/json.hpp"
 #include "tooluse/episode/perception_check.hpp"
 #include "tooluse/episode/picture.hpp"
+#include "tooluse/episode/tool_perception_check.hpp"
 #include "tooluse/io/plot.hpp"
 #include "tooluse/perception/cloud_io.hpp"
 #include "tooluse/episode/settings.hpp"
@@ -603,50 +604,71 @@ std::string summary_row(const std::string& label, const std::vector<const ep::Co
   return row;
 }
 
-}  // namespace
-
-int run_perception_eval_command(const PerceptionEvalArguments& a) {
-  if (a.seeds < 1) throw tooluse::Error("--seeds must be at least 1");
-  if (a.jobs < 1 || a.jobs > 64) throw tooluse::Error("--jobs must be 1 to 64");
-  const auto [options_set, settings] = episode_options(a.settings);
-  const ep::EpisodeOptions base_options = options_set;  // a lambda cannot capture a structured binding in C++20
-  const std::vector<std::string> names = expand_sources(a.containers, false);
-  const ep::RobotSetup& robot = ep::bundled_pr2();
-  std::vector<ep::ContainerPerceptionCheck> checks(names.size() * static_cast<std::size_t>(a.seeds));
-  std::atomic<std::size_t> next{0}, done{0};
-  auto work = [&] {
-    for (std::size_t k; (k = next++) < checks.size();) {
-      const auto [object, truth] = container_with_truth(names[k / static_cast<std::size_t>(a.seeds)]);
-      ep::EpisodeOptions options = base_options;
-      options.seed = k % static_cast<std::size_t>(a.seeds);
-      checks[k] = ep::check_container_perception(object, truth, robot, options);
-      ++done;
-    }
-  };
+/// Runs `work` on `jobs` threads, this one among them; `work` takes its items from a shared counter.
+template <class Work>
+void run_in_parallel(Work& work, int jobs) {
   std::vector<std::thread> workers;
-  for (int j = 1; j < a.jobs; ++j) workers.emplace_back(work);
+  for (int j = 1; j < jobs; ++j) workers.emplace_back(work);
   work();
   for (auto& w : workers) w.join();
+}
 
-  if (!a.out.empty()) {
-    if (fs::path(a.out).has_parent_path()) fs::create_directories(fs::path(a.out).parent_path());
-    std::ofstream file(a.out);
-    if (!file) throw tooluse::Error("cannot write '" + a.out + "'");
-    for (const auto& c : checks) {
-      nlohmann::json j = check_json(c);
-      if (!settings.empty()) j["settings"] = settings;
-      file << j.dump() << '\n';
+/// One JSON line per entry, each with the settings that changed the options.
+void write_lines(const std::string& path, const std::vector<nlohmann::json>& lines, const nlohmann::json& settings) {
+  if (fs::path(path).has_parent_path()) fs::create_directories(fs::path(path).parent_path());
+  std::ofstream file(path);
+  if (!file) throw tooluse::Error("cannot write '" + path + "'");
+  for (nlohmann::json j : lines) {
+    if (!settings.empty()) j["settings"] = settings;
+    file << j.dump() << '\n';
+  }
+}
+
+nlohmann::json check_json(const ep::ToolPerceptionCheck& c);
+
+/// Every name × seed checked by `check(name, options)` on `jobs` threads, then written as JSON
+/// lines to `out` when given; in name-major order.
+template <class Check, class CheckOne>
+std::vector<Check> run_checks(const std::vector<std::string>& names, const PerceptionEvalArguments& a, const ep::EpisodeOptions& base_options,
+                              const nlohmann::json& settings, CheckOne check) {
+  std::vector<Check> checks(names.size() * static_cast<std::size_t>(a.seeds));
+  std::atomic<std::size_t> next{0};
+  auto work = [&] {
+    for (std::size_t k; (k = next++) < checks.size();) {
+      ep::EpisodeOptions options = base_options;
+      options.seed = k % static_cast<std::size_t>(a.seeds);
+      checks[k] = check(names[k / static_cast<std::size_t>(a.seeds)], options);
     }
+  };
+  run_in_parallel(work, a.jobs);
+  if (!a.out.empty()) {
+    std::vector<nlohmann::json> lines;
+    for (const auto& c : checks) lines.push_back(check_json(c));
+    write_lines(a.out, lines, settings);
   }
-  std::map<std::string, std::vector<const ep::ContainerPerceptionCheck*>> by_kind;
+  return checks;
+}
+
+/// Pointers to the checks by the objects' kind (`kind_of` of `name(check)`).
+template <class Check, class Name>
+std::map<std::string, std::vector<const Check*>> by_kind(const std::vector<Check>& checks, Name name) {
+  std::map<std::string, std::vector<const Check*>> out;
+  for (const auto& c : checks) out[kind_of(name(c))].push_back(&c);
+  return out;
+}
+
+void eval_containers(const std::string& list, const PerceptionEvalArguments& a, const ep::EpisodeOptions& base_options, const nlohmann::json& settings) {
+  const std::vector<std::string> names = expand_sources(list, false);
+  const ep::RobotSetup& robot = ep::bundled_pr2();
+  const auto checks = run_checks<ep::ContainerPerceptionCheck>(names, a, base_options, settings, [&](const std::string& name, const ep::EpisodeOptions& options) {
+    const auto [object, truth] = container_with_truth(name);
+    return ep::check_container_perception(object, truth, robot, options);
+  });
   std::vector<const ep::ContainerPerceptionCheck*> all;
-  for (const auto& c : checks) {
-    by_kind[kind_of(c.container)].push_back(&c);
-    all.push_back(&c);
-  }
+  for (const auto& c : checks) all.push_back(&c);
   std::printf("| kind | scans | perceived | within bounds | opening ° p50 / p95 | rim centre mm p50 / p95 | depth error p50 / p95 (bottom seen) | bottom hidden: bounds hold |\n");
   std::printf("|---|---|---|---|---|---|---|---|\n");
-  for (const auto& [kind, list] : by_kind) std::printf("%s\n", summary_row(kind, list).c_str());
+  for (const auto& [kind, group] : by_kind(checks, [](const auto& c) { return c.container; })) std::printf("%s\n", summary_row(kind, group).c_str());
   std::printf("%s\n", summary_row("all", all).c_str());
   const ep::PerceptionTolerance bounds;
   std::printf("\nWithin bounds: opening <= %.0f°, rim centre <= %.0f mm, depth within %.0f %% (a hidden bottom: the truth between the lower bound and the "
@@ -661,6 +683,122 @@ int run_perception_eval_command(const PerceptionEvalArguments& a) {
       std::printf("- %s seed %llu: opening %.1f°, rim centre %.1f mm, depth %+.1f mm of %.1f%s\n", c.container.c_str(), static_cast<unsigned long long>(c.seed),
                   c.opening_error_deg, 1000 * c.rim_centre_error, 1000 * c.depth_error, 1000 * c.true_depth,
                   c.bottom_seen ? "" : (" (bottom hidden, bound " + std::to_string(std::lround(1000 * c.depth_bound)) + " mm)").c_str());
+  }
+}
+
+/// A tool whose truth is known: a bundled or a generated one.
+std::pair<ep::EpisodeObject, tooluse::ProceduralTool> tool_with_truth(const std::string& name) {
+  if (const auto gen = tooluse::parse_corpus_name(name)) {
+    tooluse::GeneratedTool g = tooluse::corpus_tool(*gen);
+    return {{name, g.shape.object.mesh(), std::nullopt, std::move(g.scanned)}, std::move(g.shape)};
+  }
+  const std::vector<std::string> names = tooluse::kitchen_tool_names();
+  if (std::find(names.begin(), names.end(), name) == names.end())
+    throw tooluse::Error("'" + name + "' has no known truth: eval-perception takes bundled tools and generated ones (gen:KIND:A-B)");
+  return {ep::kitchen_tool_object(name), tooluse::kitchen_tool(name)};
+}
+
+nlohmann::json check_json(const ep::ToolPerceptionCheck& c) {
+  nlohmann::json j{{"tool", c.tool}, {"seed", c.seed}, {"perceived", c.perceived}};
+  if (!c.perceived) {
+    j["error"] = c.error;
+    return j;
+  }
+  j["parts"] = c.parts;
+  j["rand_index"] = c.rand_index;
+  j["segmentation"] = c.segmentation;
+  for (const auto& t : c.tasks) {
+    nlohmann::json k{{"fit", t.fit}, {"usable", t.usable}, {"score", t.score}, {"head_found", t.head_found}};
+    if (!t.usable) k["reason"] = t.reason;
+    if (t.usable) {
+      k["grasp_error"] = t.grasp_error;
+      k["tip_error"] = t.tip_error;
+    }
+    j[std::string(tooluse::to_string(t.task))] = k;
+  }
+  return j;
+}
+
+/// One Markdown row: segmentation, features of the fit tasks found usable, and for every task
+/// how many scans perception judged as the truth does.
+std::string summary_row(const std::string& label, const std::vector<const ep::ToolPerceptionCheck*>& checks) {
+  std::vector<double> ari, parts, grasp, tip;
+  int perceived = 0, heads = 0, fit_usable = 0;
+  std::array<int, 3> right{};
+  for (const auto* c : checks) {
+    if (!c->perceived) continue;
+    ++perceived;
+    ari.push_back(c->rand_index);
+    parts.push_back(c->parts);
+    for (std::size_t t = 0; t < c->tasks.size(); ++t) {
+      const auto& k = c->tasks[t];
+      right[t] += k.right();
+      if (!k.fit || !k.usable) continue;
+      ++fit_usable;
+      heads += k.head_found;
+      grasp.push_back(1000 * k.grasp_error);
+      tip.push_back(1000 * k.tip_error);
+    }
+  }
+  auto q = [](const std::vector<double>& v, double f) { return v.empty() ? NAN : tooluse::percentile(v, f); };
+  const double n = static_cast<double>(checks.size());
+  char row[400];
+  std::snprintf(row, sizeof row, "| %s | %zu | %.0f %% | %.0f | %.2f / %.2f | %d / %d | %.1f / %.1f | %.1f / %.1f | %.0f %% | %.0f %% | %.0f %% |", label.c_str(),
+                checks.size(), 100 * perceived / n, q(parts, 0.5), q(ari, 0.5), q(ari, 0.1), heads, fit_usable, q(grasp, 0.5), q(grasp, 0.95), q(tip, 0.5),
+                q(tip, 0.95), 100 * right[0] / n, 100 * right[1] / n, 100 * right[2] / n);
+  return row;
+}
+
+void eval_tools(const std::string& list, const PerceptionEvalArguments& a, const ep::EpisodeOptions& base_options, const nlohmann::json& settings) {
+  const std::vector<std::string> names = expand_sources(list, true);
+  const auto checks = run_checks<ep::ToolPerceptionCheck>(names, a, base_options, settings, [](const std::string& name, const ep::EpisodeOptions& options) {
+    const auto [object, truth] = tool_with_truth(name);
+    return ep::check_tool_perception(object, truth, options);
+  });
+  std::vector<const ep::ToolPerceptionCheck*> all;
+  for (const auto& c : checks) all.push_back(&c);
+  std::printf("| kind | scans | perceived | parts p50 | ARI p50 / p10 | head found | grasp mm p50 / p95 | tip mm p50 / p95 | scrape right | scoop right | cut right |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
+  for (const auto& [kind, group] : by_kind(checks, [](const auto& c) { return c.tool; })) std::printf("%s\n", summary_row(kind, group).c_str());
+  std::printf("%s\n", summary_row("all", all).c_str());
+  std::printf("\n| task | fit, usable | fit, refused | unfit, refused | unfit, usable |\n|---|---|---|---|---|\n");
+  for (std::size_t t = 0; t < tooluse::kAllTasks.size(); ++t) {
+    std::array<int, 4> cells{};
+    for (const auto* c : all)
+      if (c->perceived) ++cells[static_cast<std::size_t>(c->tasks[t].fit ? (c->tasks[t].usable ? 0 : 1) : (c->tasks[t].usable ? 3 : 2))];
+    std::printf("| %s | %d | %d | %d | %d |\n", std::string(tooluse::to_string(tooluse::kAllTasks[t])).c_str(), cells[0], cells[1], cells[2], cells[3]);
+  }
+  std::printf("\nARI: the adjusted Rand index of the parts found against the generator's; head found, grasp and tip: over the tasks the truth calls fit "
+              "and perception found usable; right: perception's usable or not agrees with the truth; %d seeds per tool.\n", a.seeds);
+  int listed = 0;
+  for (const auto& c : checks) {
+    const bool wrong = !c.perceived || std::any_of(c.tasks.begin(), c.tasks.end(), [](const auto& k) { return !k.right(); });
+    if (!wrong) continue;
+    if (listed++ == 0) std::printf("\nJudged unlike the truth:\n");
+    if (!c.perceived) {
+      std::printf("- %s seed %llu: %s\n", c.tool.c_str(), static_cast<unsigned long long>(c.seed), c.error.c_str());
+      continue;
+    }
+    for (const auto& k : c.tasks)
+      if (!k.right())
+        std::printf("- %s seed %llu, %s: %s (score %.2f, %d parts)%s%s\n", c.tool.c_str(), static_cast<unsigned long long>(c.seed),
+                    std::string(tooluse::to_string(k.task)).c_str(), k.fit ? "refused, the truth says fit" : "usable, the truth says unfit", k.score, c.parts,
+                    k.usable ? "" : ": ", k.usable ? "" : k.reason.c_str());
+  }
+}
+
+}  // namespace
+
+int run_perception_eval_command(const PerceptionEvalArguments& a) {
+  if (a.seeds < 1) throw tooluse::Error("--seeds must be at least 1");
+  if (a.jobs < 1 || a.jobs > 64) throw tooluse::Error("--jobs must be 1 to 64");
+  if (!a.tools.empty() && !a.containers.empty() && !a.out.empty()) throw tooluse::Error("--out takes one of --tools and --containers at a time");
+  const auto [options_set, settings] = episode_options(a.settings);
+  const ep::EpisodeOptions base_options = options_set;
+  if (!a.containers.empty() || a.tools.empty()) eval_containers(a.containers.empty() ? "gen:all:0-33" : a.containers, a, base_options, settings);
+  if (!a.tools.empty()) {
+    if (!a.containers.empty()) std::printf("\n");
+    eval_tools(a.tools, a, base_options, settings);
   }
   return 0;
 }

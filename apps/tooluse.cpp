@@ -10,7 +10,7 @@
 //                  [--set NAME=VALUE]...
 //   tooluse settings [--task T] [--markdown]
 //   tooluse report F.jsonl... [--picture HEAT.png] [--reasons]
-//   tooluse eval-perception [--containers LIST] [--seeds K] [--jobs J] [--out F.jsonl]
+//   tooluse eval-perception [--containers LIST] [--tools LIST] [--seeds K] [--jobs J] [--out F.jsonl]
 //   tooluse corpus [--tools LIST] [--containers LIST] --out DIR
 // CLOUD is a PLY, PCD or XYZ file in metres, kitchen:NAME for a bundled procedural object or
 // gen:KIND:INDEX for a generated one
@@ -208,10 +208,11 @@ int main(int argc, char** argv) {
   trials->add_option("--set", ta.settings, "NAME=VALUE: change one of every episode's options (tooluse settings lists them)");
   trials->add_flag("--resume", ta.resume, "keep the trials already in --out (a sweep cut short) and run only the others");
 
-  auto* eval = app.add_subcommand("eval-perception", "scan containers of known truth from the head as an episode does; the error distribution");
+  auto* eval = app.add_subcommand("eval-perception", "scan objects of known truth as an episode does (containers from the head, tools from around); the error distribution");
   PerceptionEvalArguments ea;
-  eval->add_option("--containers", ea.containers, "bundled names or generated ones (gen:KIND:A-B, gen:all:A-B)")->capture_default_str();
-  eval->add_option("--seeds", ea.seeds, "scan seeds 0..K-1 per container")->capture_default_str();
+  eval->add_option("--containers", ea.containers, "bundled names or generated ones (gen:KIND:A-B, gen:all:A-B); gen:all:0-33 when neither list is given");
+  eval->add_option("--tools", ea.tools, "bundled tool names or generated ones: segmentation, grasp, tip and fitness for every task against the truth");
+  eval->add_option("--seeds", ea.seeds, "scan seeds 0..K-1 per object")->capture_default_str();
   eval->add_option("--out", ea.out, "also write one JSON line per scan here");
   eval->add_option("--jobs", ea.jobs, "scans at once")->capture_default_str();
   eval->add_option("--set", ea.settings, "NAME=VALUE: change one of the episode's options (tooluse settings lists them)");

@@ -13,7 +13,9 @@
 # gen-scrape-varied (generated tools and containers, each container turned any way by the seed;
 # run it with SEEDS=3).
 # Perception checks (`tooluse eval-perception`, a table each): perception-dev (the generated
-# containers 0-33 of every kind), perception-heldout (100-199), three scan seeds each.
+# containers 0-33 of every kind), perception-heldout (100-199), tools-dev and tools-heldout (the
+# generated tools, the same ranges: segmentation, grasp, tip and fitness per task), three scan
+# seeds each.
 # CLI (default build/apps/tooluse) is the program, SEEDS (default 1) the seeds per pair.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -51,6 +53,11 @@ if [ "${1:-}" = "--run" ]; then
         range="$([ "$name" = perception-dev ] && echo 0-33 || echo 100-199)"
         "$cli" eval-perception --containers "gen:all:$range" --seeds 3 --jobs 2 > "$dir/$name.md"
         { echo "eval-perception --containers gen:all:$range --seeds 3"; echo "$built_from"; date -u +%F; } > "$dir/$name.run"
+        continue ;;
+      tools-dev | tools-heldout)
+        range="$([ "$name" = tools-dev ] && echo 0-33 || echo 100-199)"
+        "$cli" eval-perception --tools "gen:all:$range" --seeds 3 --jobs 2 > "$dir/perception-$name.md"
+        { echo "eval-perception --tools gen:all:$range --seeds 3"; echo "$built_from"; date -u +%F; } > "$dir/perception-$name.run"
         continue ;;
     esac
     args="$(sweep_arguments "$name")"
@@ -94,7 +101,7 @@ run_line() {  # NAME → the command, commit and day it ran, from its .run file
     echo "## $name"
     echo
     run_line "$name"
-    sed '/^Out of bounds:/,$d' "$f"  # the table and its bounds; the stored file lists every scan out of them
+    sed '/^Out of bounds:/,$d; /^Judged unlike the truth:/,$d' "$f"  # the tables; the stored file lists every scan out of bounds
   done
 } > "$page"
 echo "scripts/results.sh: wrote $page"

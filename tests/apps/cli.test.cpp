@@ -325,3 +325,34 @@ TEST_CASE("tooluse corpus writes generated objects, clean and as scanned, with t
   CHECK(bad.exit_code == 1);
   CHECK_THAT(bad.out, Catch::Contains("'bowl' is not a generated object"));
 }
+
+TEST_CASE("tooluse eval-perception --tools judges generated and bundled tools against their truth", "[cli][perception][corpus]") {
+  std::filesystem::remove("cli_tools.jsonl");
+  const Run r = run("eval-perception --tools gen:chef_knife:1,gen:spatula:0,gen:fork:2,table_knife --seeds 2 --jobs 2 --out cli_tools.jsonl");
+  INFO(r.out);
+  REQUIRE(r.exit_code == 0);
+  for (const std::string row : {"| chef_knife | 2 |", "| spatula | 2 |", "| fork | 2 |", "| bundled | 2 |", "| all | 8 |"}) CHECK_THAT(r.out, Catch::Contains(row));
+  CHECK_THAT(r.out, Catch::Contains("| task | fit, usable | fit, refused | unfit, refused | unfit, usable |"));
+  std::ifstream file("cli_tools.jsonl");
+  int lines = 0;
+  for (std::string line; std::getline(file, line); ++lines) {
+    const auto j = nlohmann::json::parse(line);
+    INFO(line);
+    REQUIRE(j["perceived"].get<bool>());
+    const std::string name = j["tool"];
+    const auto gen = tooluse::parse_corpus_name(name);
+    if (!gen) continue;
+    // "fit" is the generator's truth, not perception's verdict
+    const tooluse::ToolTruth truth = tooluse::corpus_tool(*gen).shape.truth;
+    CHECK(j["scrape"]["fit"].get<bool>() == truth.scrape);
+    CHECK(j["scoop"]["fit"].get<bool>() == truth.scoop);
+    CHECK(j["cut"]["fit"].get<bool>() == truth.cut);
+    CHECK(j["rand_index"].get<double>() <= 1.0);
+    if (j["cut"]["usable"].get<bool>()) CHECK(j["cut"]["tip_error"].get<double>() >= 0.0);
+    else CHECK_THAT(j["cut"]["reason"].get<std::string>(), Catch::Contains("cut"));
+  }
+  CHECK(lines == 8);
+  const Run bad = run("eval-perception --tools whisk");
+  CHECK(bad.exit_code == 1);
+  CHECK_THAT(bad.out, Catch::Contains("'whisk' has no known truth"));
+}

@@ -149,7 +149,8 @@ inline const std::vector<EpisodeSetting>& episode_settings() {
     s.push_back(setting("perception.max_voxels", "count", "a tool's voxels at most (0: no cap)", [](EpisodeOptions& o) -> int& { return o.perception.preprocess.max_voxels; }, 0, 1e6));
     s.push_back(setting("perception.container_voxels_per_diagonal", "count", "a container's voxel grid: its cloud's diagonal over this", [](EpisodeOptions& o) -> double& { return o.perception.container_preprocess.voxels_per_diagonal; }, 10.0, 1000.0));
     s.push_back(setting("perception.outlier_std_ratio", "", "a point farther than this many deviations from its neighbours is an outlier", [](EpisodeOptions& o) -> double& { return o.perception.preprocess.outlier_std_ratio; }, 0.5, 10.0));
-    s.push_back(setting("perception.max_parts", "count", "parts a tool is segmented into at most", [](EpisodeOptions& o) -> int& { return o.perception.segment.max_parts; }, 1, 20));
+    s.push_back(setting("perception.max_parts", "count", "parts a tool is segmented into at most", [](EpisodeOptions& o) -> int& { return o.perception.segment.max_parts; }, 1, 8));
+    s.push_back(setting("perception.part_price", "", "a tool's segmentation: the score added per part beyond the first, times the cloud's diagonal", [](EpisodeOptions& o) -> double& { return o.perception.segment.part_price; }, 0.0, 0.1));
     s.push_back(setting("perception.min_task_score", "", "a part scored below this for the task leaves the tool unusable", [](EpisodeOptions& o) -> double& { return o.perception.tool_features.min_task_score; }, 0.0, 1.0));
     s.push_back(setting("perception.rim_band_voxels", "count", "voxels of the top band taken as a container's rim", [](EpisodeOptions& o) -> double& { return o.perception.container.rim_band_voxels; }, 0.25, 10.0));
     s.push_back(setting("block.friction", "", "of the block's spheres", [](EpisodeOptions& o) -> double& { return o.block.friction; }, 0.0, 10.0));

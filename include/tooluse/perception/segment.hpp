@@ -13,9 +13,11 @@
 #include <vector>
 
 #include "tooluse/perception/lccp.hpp"
+#include "tooluse/perception/preprocess.hpp"
 #include "tooluse/perception/slicing.hpp"
 #include "tooluse/perception/types.hpp"
 #include "tooluse/superquadric/fit.hpp"
+#include "tooluse/superquadric/sampling.hpp"
 
 namespace tooluse::perception {
 
@@ -80,14 +82,36 @@ class PartCosts {
     if (part.cols() >= 12) {
       try {
         const auto result = superquadric::fit(part, options_.scoring_fit);
-        double sum = 0;
-        for (Eigen::Index i = 0; i < part.cols(); ++i) sum += std::min(cap, std::abs(superquadric::radial_distance(result.model, part.col(i))));
-        fit.cost = sum;
+        fit.cost = result.model.scale.minCoeff() < options_.thin_part_voxels * cloud_.voxel_size ? surface_cost(result.model, part, cap)
+                                                                                               : radial_cost(result.model, part, cap);
         fit.model = result.model;
       } catch (const Error&) {  // a degenerate piece (flat or a line) explains nothing
       }
     }
     return fits_.emplace(index, std::move(fit)).first->second;
+  }
+  static double radial_cost(const superquadric::SuperquadricModel& model, const Points3& part, double cap) {
+    double sum = 0;
+    for (Eigen::Index i = 0; i < part.cols(); ++i) sum += std::min(cap, std::abs(superquadric::radial_distance(model, part.col(i))));
+    return sum;
+  }
+  /// The points' distances to the shape's surface, each capped, summed; measured to a sampling
+  /// of the surface a voxel apart. For a shape thinner than a few voxels (a blade) instead of
+  /// the distance along the ray through the centre: that ray runs almost along the faces, so a
+  /// blade's radial distances are its in-plane depths and it would always look badly explained.
+  double surface_cost(const superquadric::SuperquadricModel& model, const Points3& part, double cap) const {
+    const double spacing = cloud_.voxel_size;
+    const Points3 surface = superquadric::visit(model, [&](const auto& posed) { return superquadric::sample_surface(posed, spacing); });
+    if (surface.cols() == 0 || surface.cols() > 400000) return cap * static_cast<double>(part.cols());  // a shape far larger than the tool
+    const PointIndex index(surface);
+    double sum = 0;
+    for (Eigen::Index i = 0; i < part.cols(); ++i) {
+      Eigen::Index nearest = 0;
+      double squared = 0;
+      index.nearest(part.col(i), 1, &nearest, &squared);
+      sum += std::min(cap, std::sqrt(squared));
+    }
+    return sum;
   }
   const PreparedCloud& cloud_;
   const SegmentOptions& options_;

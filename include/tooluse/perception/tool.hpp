@@ -164,6 +164,33 @@ struct PartChoice {
   double task_score = 0;
 };
 
+/// Where the handle's line runs across a flat head: the distance of the handle's axis from the
+/// middle of the head's width (in the head's plane, across the handle), as a share of that width.
+/// 0 for a spatula's or a spoon's centred handle; a chef's knife's, a bread knife's and a
+/// cleaver's handle runs along the spine, about 0.35 to 0.45 of the way from the middle.
+inline double handle_offset(const ToolModel& model, const ToolPart& handle, const ToolPart& head) {
+  const Vector3 across = head.axes.axes.col(2).cross(handle.axes.axes.col(0));
+  if (across.norm() < 1e-6) return 0.0;  // the handle stands across the head's face
+  const Vector3 w = across.normalized();
+  std::vector<double> at;
+  at.reserve(head.points.size());
+  for (int i : head.points) at.push_back(w.dot(model.points.col(i)));
+  const auto [lo, hi] = trimmed_range(std::move(at), 0.01);
+  if (hi - lo <= model.voxel_size) return 0.0;
+  return std::abs(w.dot(handle.axes.centroid) - 0.5 * (lo + hi)) / (hi - lo);
+}
+
+/// A blade hung from its handle: a flat head (as for `cut_score`) with the handle's line at
+/// least a fifth of its width from the middle, so the edge faces away from the hand; a cleaver
+/// as wide as half its length qualifies. Over 0-33 of every generated tool kind, 3 scan seeds,
+/// the offset of flat non-blades (spatulas, turners, scrapers, spoons, ladles) stays below 0.04
+/// on 95 % of scans and that of every knife kind but the table knife above 0.18.
+inline double hung_blade_score(const ToolModel& model, const ToolPart& handle, const ToolPart& head) {
+  const double width = std::max(head.extent(1), 1e-9);
+  const double flat = 1.0 - clamp01((head.extent(2) / width - 0.2) / 0.6);
+  return flat * clamp01((handle_offset(model, handle, head) - 0.1) / 0.1);
+}
+
 /// The handle and the acting part: the pair that makes the best handle and the best tool for the
 /// task; a handle is held at the far end from the head (of a handle and its neck, the handle).
 inline PartChoice choose_parts(const ToolModel& model, Task task) {
@@ -173,6 +200,7 @@ inline PartChoice choose_parts(const ToolModel& model, Task task) {
   auto pair_task_score = [&](int h, int a) {
     const ToolPart& head = model.parts[static_cast<std::size_t>(a)];
     double s = head.task_score(task);
+    if (task == Task::cut && h != a) s = std::max(s, hung_blade_score(model, model.parts[static_cast<std::size_t>(h)], head));
     if (task != Task::scoop && h != a)
       s *= clamp01((head.extent(1) / std::max(model.parts[static_cast<std::size_t>(h)].extent(1), 1e-9) - 0.5) / 0.3);
     return s;

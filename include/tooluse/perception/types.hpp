@@ -63,7 +63,10 @@ struct SegmentOptions {
   bool refine_boundaries = true;
   bool merge_when_unsplit = true;  ///< merge LCCP's pieces by fit when no candidate splits the tool
   double part_price = 0.002;     ///< added to the score per part beyond the first, times the diagonal
-  double residual_cap = 0.03;    ///< a point's radial distance counts at most this, times the diagonal
+  double residual_cap = 0.03;    ///< a point's distance counts at most this, times the diagonal
+  /// A part whose superquadric is thinner than this many voxels (half-thickness) is scored by the
+  /// distance to its surface, a thicker one by the radial distance.
+  double thin_part_voxels = 1.0;
   superquadric::FitOptions scoring_fit{.max_explore_points = 60, .max_final_points = 150, .similarity_switching = false};
 };
 
