@@ -196,14 +196,28 @@ inline double hung_blade_score(const ToolModel& model, const ToolPart& handle, c
 inline PartChoice choose_parts(const ToolModel& model, Task task) {
   const int parts = static_cast<int>(model.parts.size());
   // A blade or a scraping face is about as wide as its handle or wider (a spoon's or a ladle's
-  // flat handle is neither for its bowl).
+  // flat handle is neither for its bowl) ...
   auto pair_task_score = [&](int h, int a) {
     const ToolPart& head = model.parts[static_cast<std::size_t>(a)];
     double s = head.task_score(task);
     if (task == Task::cut && h != a) s = std::max(s, hung_blade_score(model, model.parts[static_cast<std::size_t>(h)], head));
-    if (task != Task::scoop && h != a)
-      s *= clamp01((head.extent(1) / std::max(model.parts[static_cast<std::size_t>(h)].extent(1), 1e-9) - 0.5) / 0.3);
+    if (task != Task::scoop && h != a) {
+      const ToolPart& handle = model.parts[static_cast<std::size_t>(h)];
+      const double as_wide = clamp01((head.extent(1) / std::max(handle.extent(1), 1e-9) - 0.5) / 0.3);
+      // ... or, like a table knife's blade, much thinner than a handle that is long for its width
+      // (a spoon's bowl is at most 1.7 times as long as wide, a table knife's handle 3 or more)
+      const double handle_like = clamp01((handle.extent(0) / std::max(handle.extent(1), 1e-9) - 2.0) / 1.0);
+      const double thinner = clamp01((handle.extent(2) / std::max(head.extent(2), 1e-9) - 1.5) / 1.0) * handle_like;
+      s *= std::max(as_wide, thinner);
+    }
     return s;
+  };
+  // A blade or a scraping face is thinner than the handle that holds it: of a table knife's flat
+  // handle and its blade, both long and flat, the thinner one acts.
+  auto thinner_head = [&](int h, int a) {
+    if (task == Task::scoop || h == a) return 0.0;
+    const double handle_thickness = model.parts[static_cast<std::size_t>(h)].extent(2), head_thickness = model.parts[static_cast<std::size_t>(a)].extent(2);
+    return 0.5 * clamp01((handle_thickness - head_thickness) / (2 * model.voxel_size));
   };
   PartChoice choice;
   double best = -1e300;
@@ -213,7 +227,7 @@ inline PartChoice choose_parts(const ToolModel& model, Task task) {
       const double apart = parts > 1 ? (model.parts[static_cast<std::size_t>(h)].box_centre - model.parts[static_cast<std::size_t>(a)].box_centre).norm() /
                                            model.diagonal
                                      : 0.0;
-      const double score = model.parts[static_cast<std::size_t>(h)].handle_score + 2.0 * pair_task_score(h, a) + 0.5 * apart;
+      const double score = model.parts[static_cast<std::size_t>(h)].handle_score + 2.0 * pair_task_score(h, a) + 0.5 * apart + thinner_head(h, a);
       if (score > best) {
         best = score;
         choice.handle = h;
