@@ -11,11 +11,11 @@
 # Sweeps: kitchen-cut, kitchen-scrape, kitchen-scoop (every bundled tool and container), ycb-cut,
 # ycb-scrape, ycb-scoop (the YCB tools with the YCB, pan and bundled containers; needs the assets);
 # gen-scrape-varied (generated tools and containers, each container turned any way by the seed;
-# run it with SEEDS=3).
+# run it with SEEDS=3), gen-scrape-varied-knife (its chef's knife alone, the same way).
 # Perception checks (`tooluse eval-perception`, a table each): perception-dev (the generated
 # containers 0-33 of every kind), perception-heldout (100-199), tools-dev and tools-heldout (the
 # generated tools, the same ranges: segmentation, grasp, tip and fitness per task), three scan
-# seeds each.
+# seeds each. The tool checks run on one job, which makes them bit-identical run to run.
 # CLI (default build/apps/tooluse) is the program, SEEDS (default 1) the seeds per pair.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -39,6 +39,7 @@ sweep_arguments() {  # NAME → the trials arguments
     ycb-scrape) echo "--task scrape --tools $ycb_tools --containers $ycb_containers" ;;
     ycb-scoop) echo "--task scoop --tools $ycb_tools --containers $ycb_containers" ;;
     gen-scrape-varied) echo "--task scrape --tools $gen_scrape_tools --containers $gen_containers --set episode.container_yaw_spread=3.1416" ;;
+    gen-scrape-varied-knife) echo "--task scrape --tools gen:chef_knife:0 --containers $gen_containers --set episode.container_yaw_spread=3.1416" ;;
     *) echo "scripts/results.sh: no sweep '$1'" >&2; exit 2 ;;
   esac
 }
@@ -56,7 +57,7 @@ if [ "${1:-}" = "--run" ]; then
         continue ;;
       tools-dev | tools-heldout)
         range="$([ "$name" = tools-dev ] && echo 0-33 || echo 100-199)"
-        "$cli" eval-perception --tools "gen:all:$range" --seeds 3 --jobs 2 > "$dir/perception-$name.md"
+        "$cli" eval-perception --tools "gen:all:$range" --seeds 3 --jobs 1 > "$dir/perception-$name.md"
         { echo "eval-perception --tools gen:all:$range --seeds 3"; echo "$built_from"; date -u +%F; } > "$dir/perception-$name.run"
         continue ;;
     esac
