@@ -96,9 +96,10 @@ class PartCosts {
     return sum;
   }
   /// The points' distances to the shape's surface, each capped, summed; measured to a sampling
-  /// of the surface a voxel apart. For a shape thinner than a few voxels (a blade) instead of
-  /// the distance along the ray through the centre: that ray runs almost along the faces, so a
-  /// blade's radial distances are its in-plane depths and it would always look badly explained.
+  /// of the surface a voxel apart. Used for a shape thinner than `thin_part_voxels` (a blade)
+  /// instead of the distance along the ray through the centre: that ray runs almost along the
+  /// faces, so a blade's radial distances are its in-plane depths and it would always look
+  /// badly explained.
   double surface_cost(const superquadric::SuperquadricModel& model, const Points3& part, double cap) const {
     const double spacing = cloud_.voxel_size;
     const Points3 surface = superquadric::visit(model, [&](const auto& posed) { return superquadric::sample_surface(posed, spacing); });
