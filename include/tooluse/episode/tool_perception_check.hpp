@@ -13,9 +13,8 @@
 #include "tooluse/geometry/mesh.hpp"
 #include "tooluse/perception/pipeline.hpp"
 #include "tooluse/perception/preprocess.hpp"
-#include "tooluse/perception/segment.hpp"
-#include "tooluse/perception/tool.hpp"
 #include "tooluse/perception/rand_index.hpp"
+#include "tooluse/perception/tool.hpp"
 
 namespace tooluse::episode {
 
@@ -75,14 +74,13 @@ inline ToolPerceptionCheck check_tool_perception(const EpisodeObject& tool, cons
   check.seed = options.seed;
   const Points3 cloud = tool.cloud ? *tool.cloud : options.scan.scan_tool(tool.seen_mesh(), options.seed);
   try {
-    const perception::PreparedCloud prepared = perception::preprocess(cloud, options.perception.preprocess);
-    const perception::Segmentation segmentation = perception::segment_parts(prepared, options.perception.segment);
-    const perception::ToolModel model =
-        perception::build_tool_model(prepared.points, segmentation.labels, prepared.voxel_size, options.perception.tool_model);
-    const std::vector<int> truth_of = detail::truth_labels(truth.object, model.points, 0.5 * prepared.voxel_size);
+    // Perceived once; the features of the other tasks come from the same model.
+    const perception::ToolPerception seen = perception::perceive_tool(cloud, kAllTasks[0], options.perception);
+    const perception::ToolModel& model = seen.model;
+    const std::vector<int> truth_of = detail::truth_labels(truth.object, model.points, 0.5 * model.voxel_size);
     check.perceived = true;
     check.parts = static_cast<int>(model.parts.size());
-    check.segmentation = segmentation.method;
+    check.segmentation = seen.segmentation.method;
     check.rand_index = perception::adjusted_rand_index(truth_of, model.labels);
     for (std::size_t t = 0; t < kAllTasks.size(); ++t) {
       ToolTaskCheck& c = check.tasks[t];
