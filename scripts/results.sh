@@ -11,7 +11,8 @@
 # Sweeps: kitchen-cut, kitchen-scrape, kitchen-scoop (every bundled tool and container), ycb-cut,
 # ycb-scrape, ycb-scoop (the YCB tools with the YCB, pan and bundled containers; needs the assets);
 # gen-scrape-varied (generated tools and containers, each container turned any way by the seed;
-# run it with SEEDS=3), gen-scrape-varied-knife (its chef's knife alone, the same way).
+# run it with SEEDS=3), gen-scrape-varied-knife (its chef's knife alone, the same way), gen-cut-blades
+# (generated cleavers and table knives; SEEDS=3).
 # Perception checks (`tooluse eval-perception`, a table each): perception-dev (the generated
 # containers 0-33 of every kind), perception-heldout (100-199), tools-dev and tools-heldout (the
 # generated tools, the same ranges: segmentation, grasp, tip and fitness per task), three scan
@@ -39,6 +40,7 @@ sweep_arguments() {  # NAME → the trials arguments
     ycb-scrape) echo "--task scrape --tools $ycb_tools --containers $ycb_containers" ;;
     ycb-scoop) echo "--task scoop --tools $ycb_tools --containers $ycb_containers" ;;
     gen-scrape-varied) echo "--task scrape --tools $gen_scrape_tools --containers $gen_containers --set episode.container_yaw_spread=3.1416" ;;
+    gen-cut-blades) echo "--task cut --tools gen:cleaver:0-3,gen:table_knife:0-3" ;;
     gen-scrape-varied-knife) echo "--task scrape --tools gen:chef_knife:0 --containers $gen_containers --set episode.container_yaw_spread=3.1416" ;;
     *) echo "scripts/results.sh: no sweep '$1'" >&2; exit 2 ;;
   esac
