@@ -1,5 +1,5 @@
 // The tooluse command-line program.
-//   tooluse fit CLOUD [--model auto|superellipsoid|superparaboloid|tapered|bent|closed] [--json]
+//   tooluse fit CLOUD [--model auto|superellipsoid|superparaboloid|tapered|bent|closed] [--outliers uniform|clutter] [--json]
 //                     [--surface OUT.ply] [--seed N]
 //   tooluse features tool CLOUD --task scrape|scoop|cut [--json] [--picture FILE.png]
 //   tooluse features container CLOUD [--query X Y Z] [--json] [--picture FILE.png]
@@ -43,8 +43,8 @@ namespace sq = tooluse::superquadric;
 
 namespace {
 
-int run_fit(const std::string& cloud_path, const std::string& model, bool json, const std::string& surface,
-            std::uint64_t seed) {
+int run_fit(const std::string& cloud_path, const std::string& model, const std::string& outliers, bool json,
+            const std::string& surface, std::uint64_t seed) {
   static const std::map<std::string, sq::ModelChoice> choices = {
       {"auto", sq::ModelChoice::automatic},
       {"superellipsoid", sq::ModelChoice::superellipsoid},
@@ -55,6 +55,7 @@ int run_fit(const std::string& cloud_path, const std::string& model, bool json, 
   const tooluse::Points3 cloud = tooluse::load_point_cloud(cloud_path);
   sq::FitOptions options;
   options.model = choices.at(model);
+  if (outliers == "clutter") options = sq::clutter_outliers(options);
   options.seed = seed;
   const sq::FitResult result = sq::fit(cloud, options);
   if (!surface.empty()) {
@@ -179,6 +180,11 @@ int main(int argc, char** argv) {
   fit->add_option("--model", model, "model family")
       ->check(CLI::IsMember({"auto", "superellipsoid", "superparaboloid", "tapered", "bent", "closed"}))
       ->capture_default_str();
+  std::string outliers = "uniform";
+  fit->add_option("--outliers", outliers,
+                  "uniform: stray points anywhere in the cloud's box (EMS's model); clutter: near the object, in a share estimated from the cloud (perception's)")
+      ->check(CLI::IsMember({"uniform", "clutter"}))
+      ->capture_default_str();
   fit->add_flag("--json", json, "print the result as JSON");
   fit->add_option("--surface", surface, "write the fitted surface as a PLY mesh");
   fit->add_option("--seed", seed, "seed of the deterministic subsampling")->capture_default_str();
@@ -262,7 +268,7 @@ int main(int argc, char** argv) {
     if (corpus->parsed()) return run_corpus_command(ca);
     if (report->parsed()) return run_report_command(rep);
     if (settings->parsed()) return run_settings_command(settings_task, settings_markdown);
-    if (fit->parsed()) return run_fit(cloud_path, model, json, surface, seed);
+    if (fit->parsed()) return run_fit(cloud_path, model, outliers, json, surface, seed);
     if (tool->parsed()) return run_tool_features(cloud_path, task, json, picture, complete);
     if (container->parsed()) return run_container_features(cloud_path, query, json, picture, complete);
   } catch (const std::exception& e) {

@@ -81,6 +81,37 @@ void BM_Recovery(benchmark::State& state) {
 }
 BENCHMARK(BM_Recovery)->ArgsProduct({{0, 1, 2, 3, 4}, {100}, {0, 1}})->Iterations(1)->Unit(benchmark::kMillisecond);
 
+// The outlier model's settings on the hardest condition, on seeds the tests do not use (2000-2199):
+// /<density: 0 uniform box, 1 box and Gaussian>/<prior share, %>/<estimated: 0 or 1>/<sampling>.
+void BM_RecoveryOutlierModel(benchmark::State& state) {
+  sq::FitOptions options;
+  options.outlier_model = state.range(0) == 0 ? sq::OutlierModel::uniform_box : sq::OutlierModel::box_and_gaussian;
+  for (sq::EstimatorOptions* e : {&options.explore_estimator, &options.refine_estimator}) {
+    e->outlier_ratio = static_cast<double>(state.range(1)) / 100.0;
+    e->estimate_outlier_ratio = state.range(2) != 0;
+  }
+  const auto sampling = static_cast<sq::RecoverySampling>(state.range(3));
+  constexpr int kCases = 200;
+  int successes = 0;
+  for (auto _ : state) {
+    successes = 0;
+    for (int k = 0; k < kCases; ++k) {
+      const sq::RecoveryCase c =
+          sq::make_recovery_case(sq::RecoveryCondition::partial_noise_outliers, 2000 + static_cast<std::uint64_t>(k), sampling);
+      successes += sq::recovery_error(c.truth, sq::fit(c.cloud, options).model) < 0.05;
+    }
+  }
+  state.SetLabel(std::string(state.range(0) == 0 ? "uniform box" : "box and Gaussian") + ", " + std::string(sq::to_string(sampling)));
+  state.counters["success_pct"] = 100.0 * successes / kCases;
+}
+BENCHMARK(BM_RecoveryOutlierModel)
+    ->ArgsProduct({{0}, {10, 20, 30, 40}, {0}, {0, 1}})
+    ->ArgsProduct({{0}, {10}, {1}, {0, 1}})
+    ->ArgsProduct({{1}, {10}, {1}, {0, 1}})
+    ->ArgsProduct({{1}, {20, 30}, {0}, {0, 1}})
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
+
 }  // namespace
 
 BENCHMARK_MAIN();

@@ -42,6 +42,12 @@ TEST_CASE("tooluse fit --json prints the fitted model", "[cli]") {
   INFO(r.out);
   REQUIRE(r.exit_code == 0);
   const nlohmann::json j = nlohmann::json::parse(r.out);
+  // The other outlier model fits the same clean box to the same size.
+  const Run clutter = run("fit cli_box.xyz --json --outliers clutter");
+  REQUIRE(clutter.exit_code == 0);
+  std::vector<double> clutter_scale = nlohmann::json::parse(clutter.out).at("scale");
+  std::sort(clutter_scale.begin(), clutter_scale.end());
+  CHECK(clutter_scale[2] == Approx(0.04).epsilon(0.05));
   CHECK(j.at("model") == "superellipsoid");
   std::vector<double> scale = j.at("scale");
   std::sort(scale.begin(), scale.end());
@@ -69,6 +75,9 @@ TEST_CASE("tooluse fit fails clearly on bad input", "[cli][errors]") {
   const Run bad_model = run("fit x.xyz --model cube");
   CHECK(bad_model.exit_code != 0);
   CHECK(bad_model.out.find("cube") != std::string::npos);
+  const Run bad_outliers = run("fit x.xyz --outliers everywhere");
+  CHECK(bad_outliers.exit_code != 0);
+  CHECK(bad_outliers.out.find("everywhere") != std::string::npos);
 }
 
 TEST_CASE("tooluse features tool prints the features a skill needs", "[cli][perception]") {

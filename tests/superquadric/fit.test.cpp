@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <limits>
 
+#include "tooluse/core/random.hpp"
 #include "tooluse/superquadric/sampling.hpp"
 #include "tooluse/superquadric/synthetic.hpp"
 
@@ -158,4 +159,29 @@ TEST_CASE("bad clouds get errors that name the problem", "[superquadric][fit][er
   bad.exponent_min = 1.5;
   bad.exponent_max = 1.0;
   CHECK_THROWS_WITH(sq::fit(sample(box_model(), 0.01), bad), Catch::Contains("exponent"));
+  sq::FitOptions no_outliers;
+  no_outliers.refine_estimator.outlier_ratio = 0.0;
+  CHECK_THROWS_WITH(sq::fit(sample(box_model(), 0.01), no_outliers), Catch::Contains("outlier_ratio"));
+}
+
+TEST_CASE("either outlier model recovers a part among stray points", "[superquadric][fit]") {
+  const auto truth = box_model();
+  const tooluse::Points3 surface = sample(truth, 0.003);
+  // 30 % as many points again, uniform in a box twice the part's size around its centre.
+  const Eigen::Index stray = surface.cols() * 3 / 10;
+  tooluse::Points3 cloud(3, surface.cols() + stray);
+  cloud.leftCols(surface.cols()) = surface;
+  tooluse::Rng rng(7);
+  for (Eigen::Index i = 0; i < stray; ++i) {
+    const double z = rng.uniform(-2, 2), y = rng.uniform(-2, 2), x = rng.uniform(-2, 2);
+    cloud.col(surface.cols() + i) = truth.world_T_shape * Vector3d(x * truth.scale.x(), y * truth.scale.y(), z * truth.scale.z());
+  }
+  const sq::FitResult uniform = sq::fit(cloud);
+  const sq::FitResult clutter = sq::fit(cloud, sq::clutter_outliers({}));
+  CHECK(sq::recovery_error(truth, uniform.model) < 0.03);
+  CHECK(sq::recovery_error(truth, clutter.model) < 0.03);
+  // The stray points are outliers for both: the inlier share is the surface's, within 5 points.
+  const double surface_share = static_cast<double>(surface.cols()) / static_cast<double>(cloud.cols());
+  CHECK(uniform.residuals.inlier_ratio == Approx(surface_share).margin(0.05));
+  CHECK(clutter.residuals.inlier_ratio == Approx(surface_share).margin(0.05));
 }

@@ -1,5 +1,6 @@
-// The EMS synthetic protocol (see ANCHORS in the docs): success rates per condition on fixed
-// seeds, asserted at the level tooluse reaches, which is at or above EMS's published row.
+// The EMS synthetic protocol (see ANCHORS in the docs): success rates per condition on 100 fixed
+// seeds, both samplings, asserted at EMS's published row plus 5 points (at least 90 % where EMS
+// is at 100 %).
 #include <cstdio>
 
 #include "tooluse/superquadric/fit.hpp"
@@ -14,7 +15,7 @@ namespace {
 #if defined(__SANITIZE_ADDRESS__)
 constexpr int kCases = 10;  // the sanitizer stage checks memory, not statistics
 #else
-constexpr int kCases = 30;
+constexpr int kCases = 100;
 #endif
 
 double success_rate(sq::RecoveryCondition condition, sq::RecoverySampling sampling = sq::RecoverySampling::arc_length) {
@@ -28,30 +29,31 @@ double success_rate(sq::RecoveryCondition condition, sq::RecoverySampling sampli
               successes, kCases);
   return rate;
 }
+
+// EMS (published): 100, 100, 73, 70 and 90 %. Floors: EMS + 5 points where that is below 100 %,
+// else 95 % for complete clouds and 90 % for partial ones.
+struct Target {
+  sq::RecoveryCondition condition;
+  double floor;
+};
+constexpr Target kTargets[] = {{sq::RecoveryCondition::complete, 0.95},
+                               {sq::RecoveryCondition::partial, 0.90},
+                               {sq::RecoveryCondition::partial_noise, 0.78},
+                               {sq::RecoveryCondition::partial_noise_outliers, 0.75},
+                               {sq::RecoveryCondition::complete_outliers, 0.95}};
+
+void check_every_condition(sq::RecoverySampling sampling) {
+  for (const Target& t : kTargets) {
+    INFO(sq::to_string(t.condition));
+    CHECK(success_rate(t.condition, sampling) >= (kCases == 100 ? t.floor : 0.6));
+  }
+}
 }  // namespace
 
-TEST_CASE("recovery: complete clouds (EMS 100 %)", "[superquadric][recovery]") {
-  CHECK(success_rate(sq::RecoveryCondition::complete) >= 1.0);
-}
-TEST_CASE("recovery: 60 % partial clouds (EMS 100 %)", "[superquadric][recovery]") {
-  CHECK(success_rate(sq::RecoveryCondition::partial) >= (kCases == 30 ? 1.0 : 0.9));
-}
-TEST_CASE("recovery: partial + noise (EMS 73 %)", "[superquadric][recovery]") {
-  CHECK(success_rate(sq::RecoveryCondition::partial_noise) >= (kCases == 30 ? 0.85 : 0.73));
-}
-TEST_CASE("recovery: partial + noise + 40 % outliers (EMS 70 %)", "[superquadric][recovery]") {
-  CHECK(success_rate(sq::RecoveryCondition::partial_noise_outliers) >= (kCases == 30 ? 0.76 : 0.70));
-}
-TEST_CASE("recovery: complete + 40 % outliers (EMS 90 %)", "[superquadric][recovery]") {
-  CHECK(success_rate(sq::RecoveryCondition::complete_outliers) >= (kCases == 30 ? 0.96 : 0.90));
+TEST_CASE("recovery: every condition, surface sampled at equal arc length", "[superquadric][recovery]") {
+  check_every_condition(sq::RecoverySampling::arc_length);
 }
 
-TEST_CASE("recovery: every condition on clouds thinned on a grid (EMS 100, 100, 73, 70, 90 %)", "[superquadric][recovery]") {
-  // floors: the successes measured on these 30 seeds
-  using C = sq::RecoveryCondition;
-  for (const auto& [condition, successes] : {std::pair{C::complete, 30}, std::pair{C::partial, 29}, std::pair{C::partial_noise, 25},
-                                             std::pair{C::partial_noise_outliers, 24}, std::pair{C::complete_outliers, 29}}) {
-    INFO(sq::to_string(condition));
-    CHECK(success_rate(condition, sq::RecoverySampling::grid) >= (kCases == 30 ? successes / 30.0 : 0.7));
-  }
+TEST_CASE("recovery: every condition, surface thinned on a grid", "[superquadric][recovery]") {
+  check_every_condition(sq::RecoverySampling::grid);
 }

@@ -67,7 +67,8 @@ struct SegmentOptions {
   /// A part whose superquadric is thinner than this many voxels (half-thickness) is scored by the
   /// distance to its surface, a thicker one by the radial distance.
   double thin_part_voxels = 1.0;
-  superquadric::FitOptions scoring_fit{.max_explore_points = 60, .max_final_points = 150, .similarity_switching = false};
+  superquadric::FitOptions scoring_fit =
+      superquadric::clutter_outliers({.max_explore_points = 60, .max_final_points = 150, .similarity_switching = false});
 };
 
 struct SegmentationCandidate {
@@ -134,8 +135,8 @@ struct ToolModel {
 };
 
 struct ToolModelOptions {
-  superquadric::FitOptions part_fit{.model = superquadric::ModelChoice::superellipsoid, .max_explore_points = 100,
-                                    .max_final_points = 400};
+  superquadric::FitOptions part_fit = superquadric::clutter_outliers(
+      {.model = superquadric::ModelChoice::superellipsoid, .max_explore_points = 100, .max_final_points = 400});
   double cavity_cell_voxels = 1.0;
 };
 
@@ -206,8 +207,8 @@ struct ContainerOptions {
   /// up, so the scanned front half of a tall jug is not read as a trough lying on its back.
   DirectionCone opening_within{};
   bool fit_shape = true;          ///< also fit a superparaboloid (the classic container model)
-  superquadric::FitOptions shape_fit{.model = superquadric::ModelChoice::superparaboloid, .max_explore_points = 150,
-                                     .max_final_points = 600};
+  superquadric::FitOptions shape_fit = superquadric::clutter_outliers(
+      {.model = superquadric::ModelChoice::superparaboloid, .max_explore_points = 150, .max_final_points = 600});
 };
 
 struct PerceptionOptions {

@@ -1,6 +1,6 @@
 #pragma once
 // Robust estimation of one superquadric from one start: expectation-maximisation over a
-// Gaussian-on-the-surface / uniform-outlier mixture (as in EMS), each M-step a few bounded
+// Gaussian-on-the-surface / outlier mixture (as in EMS), each M-step a few bounded
 // Levenberg-Marquardt iterations on the weighted radial residuals. Fixed-size normal equations;
 // the workspace is sized once per point count, so iterations do not allocate.
 //
@@ -16,6 +16,7 @@
 #include <limits>
 #include <numbers>
 
+#include "tooluse/core/error.hpp"
 #include "tooluse/geometry/points.hpp"
 #include "tooluse/superquadric/residuals.hpp"
 
@@ -32,9 +33,14 @@ struct ShapeState {
 struct EstimatorOptions {
   int max_em_iterations = 40;
   int lm_iterations_per_em = 1;  ///< one Gauss-Newton step per E-step: measured faster and no less accurate than 2
-  double initial_outlier_ratio = 0.1;
-  bool estimate_outlier_ratio = true;
-  double max_outlier_ratio = 0.5;  ///< the surface explains at least half of the points
+  /// The prior share of outliers (EMS's w). Held fixed by default: on the recovery protocol's
+  /// partial + noise + outlier clouds a fixed share recovered more shapes than an estimated one
+  /// (docs/superquadric.md). An estimated share feeds back: a shape that calls more points
+  /// inliers lowers it, which favours such shapes further. 0.3 recovered as many but fitted a clean
+  /// tapered handle to 71 % of its points; 0.2 did not.
+  double outlier_ratio = 0.2;
+  bool estimate_outlier_ratio = false;  ///< re-estimate the share every E-step, starting from outlier_ratio
+  double max_outlier_ratio = 0.5;  ///< when estimated: the surface explains at least half of the points
   double tolerance = 1e-6;  ///< stop when the log-likelihood per point changes less than this
   double min_sigma = 1e-9;  ///< floor of the inlier spread, in the cloud's units (fit() scales it)
   /// Semi-axes may not exceed this multiple of the inliers' extent along them: without it a large
@@ -71,7 +77,10 @@ class Estimator {
     bound_ = upper_;
     state.shape = state.shape.cwiseMax(lower_).cwiseMin(bound_);
     EstimatorReport report;
-    double outlier_ratio = options.initial_outlier_ratio;
+    if (!(options.outlier_ratio > 0.0 && options.outlier_ratio < 1.0)) {
+      throw Error("estimator options: outlier_ratio must lie in (0, 1)");
+    }
+    double outlier_ratio = options.outlier_ratio;
     // residuals_, jacobians_ and shape_points_ always hold the values at `state`: an accepted LM
     // step evaluates its trial with derivatives and keeps them, so the next step evaluates nothing.
     evaluate(points, state, residuals_, &jacobians_);

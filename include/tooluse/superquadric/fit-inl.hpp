@@ -93,20 +93,25 @@ struct RobustFrame {
   PrincipalAxes axes;
   Eigen::Vector3d low, high;  ///< 5th / 95th percentiles of the projections on the axes
   double extent = 0.0;        ///< largest 5-95 % range
-  // The outlier component: half uniform over the grown bounding box, half a Gaussian with the
-  // whole cloud's mean and covariance, since stray points crowd around the object, not evenly.
-  double uniform_density = 0.0;
+  // The outlier densities (1/m^3). uniform_box: one over the volume of every point's box in the
+  // principal frame (EMS's). box_and_gaussian: half uniform over the grown bounding box, half a
+  // Gaussian with the whole cloud's mean and covariance.
+  double box_density = 0.0;
+  double grown_box_density = 0.0;
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   Eigen::Matrix3d covariance_inverse = Eigen::Matrix3d::Identity();
   double gaussian_log_norm = 0.0;
 
-  static constexpr double kUniformShare = 0.5;
-  Eigen::VectorXd log_outlier_density(const Eigen::Ref<const Points3>& points) const {
+  Eigen::VectorXd log_outlier_density(const Eigen::Ref<const Points3>& points, OutlierModel model) const {
     Eigen::VectorXd out(points.cols());
+    if (model == OutlierModel::uniform_box) {
+      out.setConstant(std::log(box_density));
+      return out;
+    }
     for (Eigen::Index i = 0; i < points.cols(); ++i) {
       const Eigen::Vector3d d = points.col(i) - mean;
       const double gaussian = std::exp(gaussian_log_norm - 0.5 * d.dot(covariance_inverse * d));
-      out(i) = std::log(kUniformShare * uniform_density + (1.0 - kUniformShare) * gaussian);
+      out(i) = std::log(0.5 * grown_box_density + 0.5 * gaussian);
     }
     return out;
   }
@@ -151,11 +156,17 @@ inline RobustFrame robust_frame(const Eigen::Ref<const Points3>& points) {
     frame.high(k) = percentile(projection, 0.95);
   }
   frame.extent = (frame.high - frame.low).maxCoeff();
-  // Outliers spread uniformly over the cloud's bounding box grown to twice its size (at least the
-  // core's size in each axis): on a clean cloud, declaring surface points outliers must not pay.
+  // Every point lies in this box, so 1/volume is a density over all of them; each side is at
+  // least a thousandth of the extent, so that a nearly flat cloud keeps a finite density.
+  const Points3 in_frame = frame.axes.axes.transpose() * (points.colwise() - frame.axes.centroid);
+  const Eigen::Vector3d sides =
+      (in_frame.rowwise().maxCoeff() - in_frame.rowwise().minCoeff()).cwiseMax(1e-3 * frame.extent).cwiseMax(1e-12);
+  frame.box_density = 1.0 / sides.prod();
+  // The grown box: the axis-aligned bounding box at twice its size (at least the core's size in
+  // each axis), so that on a clean cloud declaring surface points outliers does not pay.
   const Eigen::Vector3d box =
       (points.rowwise().maxCoeff() - points.rowwise().minCoeff()).cwiseMax(0.5 * frame.extent).cwiseMax(1e-9);
-  frame.uniform_density = 1.0 / (2.0 * box).prod();
+  frame.grown_box_density = 1.0 / (2.0 * box).prod();
   frame.mean = points.rowwise().mean();
   const Points3 centred = points.colwise() - frame.mean;
   const Eigen::Matrix3d covariance = centred * centred.transpose() / static_cast<double>(n) +
@@ -261,7 +272,7 @@ class ModelFitter {
     w.cols = points.cols();
     w.stride = points.outerStride();
     w.estimator = std::make_unique<Estimator<Residual>>(Residual{}, lower_, upper_);
-    w.log_outlier_density = frame_.log_outlier_density(points);
+    w.log_outlier_density = frame_.log_outlier_density(points, options_.outlier_model);
     return w;
   }
 

@@ -19,9 +19,20 @@ enum class ModelChoice {
 
 enum class FitBackend { native, ceres };
 
+/// Where the mixture expects stray points.
+enum class OutlierModel {
+  /// Uniform over the cloud's bounding box in its principal frame (EMS's). Chosen by measurement
+  /// on the recovery protocol and the generated scans (docs/superquadric.md).
+  uniform_box,
+  /// Half uniform over that box grown to twice its size, half a Gaussian with the cloud's mean and
+  /// covariance: more density near the object, less far out.
+  box_and_gaussian,
+};
+
 struct FitOptions {
   ModelChoice model = ModelChoice::superellipsoid;
   FitBackend backend = FitBackend::native;
+  OutlierModel outlier_model = OutlierModel::uniform_box;
   int max_explore_points = 200;   ///< subsample for the starts and switches
   int max_final_points = 1500;    ///< subsample for the final refinement
   double exponent_min = 0.05;  ///< below the usual 0.1: the log-domain residual stays exact for box-like parts
@@ -39,6 +50,18 @@ struct FitOptions {
   EstimatorOptions refine_estimator{.max_em_iterations = 30, .tolerance = 1e-5};
   double min_sigma_over_extent = 1e-6;  ///< floor of the inlier spread relative to the cloud's size
 };
+
+/// The outlier settings before the uniform box became the default (the mixture's Gaussian near the
+/// object, a share estimated from the cloud, starting at 0.1). Perception's part and container fits
+/// keep them: the stray points of a segmented part gather next to it.
+inline FitOptions clutter_outliers(FitOptions options) {
+  options.outlier_model = OutlierModel::box_and_gaussian;
+  for (EstimatorOptions* e : {&options.explore_estimator, &options.refine_estimator}) {
+    e->outlier_ratio = 0.1;
+    e->estimate_outlier_ratio = true;
+  }
+  return options;
+}
 
 enum class FitStatus { converged, iteration_limit };
 
