@@ -79,10 +79,11 @@ void BM_Recovery(benchmark::State& state) {
   state.counters["median_fit_ms"] = times[times.size() / 2];
   state.counters["mean_points"] = points / (static_cast<double>(cases) * static_cast<double>(state.iterations()));
 }
-BENCHMARK(BM_Recovery)->ArgsProduct({{0, 1, 2, 3, 4}, {100}, {0, 1}})->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Recovery)->ArgsProduct({{0, 1, 2, 3, 4, 5}, {100}, {0, 1}})->Iterations(1)->Unit(benchmark::kMillisecond);
 
-// The outlier model's settings on the hardest condition, on seeds the tests do not use (2000-2199):
-// /<density: 0 uniform box, 1 box and Gaussian>/<prior share, %>/<estimated: 0 or 1>/<sampling>.
+// The outlier model's settings on EMS's outliers and on clutter near the object, on seeds the tests
+// do not use (2000-2199): /<density: 0 uniform box, 1 box and Gaussian>/<prior share, %>/
+// <estimated: 0 or 1>/<sampling>/<condition: 3 EMS's outliers, 5 clutter>.
 void BM_RecoveryOutlierModel(benchmark::State& state) {
   sq::FitOptions options;
   options.outlier_model = state.range(0) == 0 ? sq::OutlierModel::uniform_box : sq::OutlierModel::box_and_gaussian;
@@ -91,24 +92,28 @@ void BM_RecoveryOutlierModel(benchmark::State& state) {
     e->estimate_outlier_ratio = state.range(2) != 0;
   }
   const auto sampling = static_cast<sq::RecoverySampling>(state.range(3));
+  const auto condition = static_cast<sq::RecoveryCondition>(state.range(4));
   constexpr int kCases = 200;
   int successes = 0;
   for (auto _ : state) {
     successes = 0;
     for (int k = 0; k < kCases; ++k) {
       const sq::RecoveryCase c =
-          sq::make_recovery_case(sq::RecoveryCondition::partial_noise_outliers, 2000 + static_cast<std::uint64_t>(k), sampling);
+          sq::make_recovery_case(condition, 2000 + static_cast<std::uint64_t>(k), sampling);
       successes += sq::recovery_error(c.truth, sq::fit(c.cloud, options).model) < 0.05;
     }
   }
-  state.SetLabel(std::string(state.range(0) == 0 ? "uniform box" : "box and Gaussian") + ", " + std::string(sq::to_string(sampling)));
+  state.SetLabel(std::string(state.range(0) == 0 ? "uniform box" : "box and Gaussian") + ", " + std::string(sq::to_string(sampling)) +
+                 ", " + std::string(sq::to_string(condition)));
   state.counters["success_pct"] = 100.0 * successes / kCases;
 }
 BENCHMARK(BM_RecoveryOutlierModel)
-    ->ArgsProduct({{0}, {10, 20, 30, 40}, {0}, {0, 1}})
-    ->ArgsProduct({{0}, {10}, {1}, {0, 1}})
-    ->ArgsProduct({{1}, {10}, {1}, {0, 1}})
-    ->ArgsProduct({{1}, {20, 30}, {0}, {0, 1}})
+    ->ArgsProduct({{0}, {10, 20, 30, 40}, {0}, {0, 1}, {3}})
+    ->ArgsProduct({{0}, {10}, {1}, {0, 1}, {3}})
+    ->ArgsProduct({{1}, {10}, {1}, {0, 1}, {3}})
+    ->ArgsProduct({{1}, {20, 30}, {0}, {0, 1}, {3}})
+    ->ArgsProduct({{0}, {20}, {0}, {0, 1}, {5}})
+    ->ArgsProduct({{1}, {10}, {1}, {0, 1}, {5}})
     ->Iterations(1)
     ->Unit(benchmark::kMillisecond);
 

@@ -40,7 +40,9 @@ constexpr Target kTargets[] = {{sq::RecoveryCondition::complete, 0.95},
                                {sq::RecoveryCondition::partial, 0.90},
                                {sq::RecoveryCondition::partial_noise, 0.78},
                                {sq::RecoveryCondition::partial_noise_outliers, 0.75},
-                               {sq::RecoveryCondition::complete_outliers, 0.95}};
+                               {sq::RecoveryCondition::complete_outliers, 0.95},
+                               // no EMS figure: stray points near the object should cost no more than the noise
+                               {sq::RecoveryCondition::partial_noise_clutter, 0.78}};
 
 void check_every_condition(sq::RecoverySampling sampling) {
   for (const Target& t : kTargets) {

@@ -1,6 +1,7 @@
 #pragma once
 // The synthetic recovery protocol of EMS (Liu et al., CVPR 2022) as a generator with fixed seeds,
 // and its success measure, so that tests and benchmarks score fits the same way.
+#include <Eigen/Cholesky>
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -17,7 +18,9 @@
 
 namespace tooluse::superquadric {
 
-enum class RecoveryCondition { complete, partial, partial_noise, partial_noise_outliers, complete_outliers };
+/// EMS's five conditions, then one of clutter as a scan's segmentation leaves it: stray points
+/// crowded near the object rather than EMS's wide Gaussian around its centre.
+enum class RecoveryCondition { complete, partial, partial_noise, partial_noise_outliers, complete_outliers, partial_noise_clutter };
 
 inline std::string_view to_string(RecoveryCondition c) {
   switch (c) {
@@ -26,6 +29,7 @@ inline std::string_view to_string(RecoveryCondition c) {
     case RecoveryCondition::partial_noise: return "partial+noise";
     case RecoveryCondition::partial_noise_outliers: return "partial+noise+outliers";
     case RecoveryCondition::complete_outliers: return "complete+outliers";
+    case RecoveryCondition::partial_noise_clutter: return "partial+noise+clutter";
   }
   return "unknown";
 }
@@ -76,7 +80,8 @@ inline Eigen::Vector3d uniform_vector(Rng& rng, double lo, double hi) {
 /// One case of the protocol: e ~ U[0.004, 2.004], a ~ U[0.5, 2.5], random rotation,
 /// t ~ U[-0.1, 0.1]^3, surface sampled at arc length 0.2 (or thinned on a 0.2 grid); partial = the 60 % of points nearest a
 /// random surface point; noise = U[-0.05 a1, 0.05 a1] per coordinate; outliers = N(t, 2 I), 40 %
-/// of the point count added.
+/// of the point count added. Clutter: 40 % added too, half uniform in the points' bounding box grown
+/// by half on each side, half from a Gaussian with the points' own mean and covariance.
 inline RecoveryCase make_recovery_case(RecoveryCondition condition, std::uint64_t seed,
                                        RecoverySampling sampling = RecoverySampling::arc_length) {
   Rng rng(seed);
@@ -94,7 +99,7 @@ inline RecoveryCase make_recovery_case(RecoveryCondition condition, std::uint64_
                                                       : Points3(m.world_T_shape * sample_surface(shape, kSpacing));
 
   const bool partial = condition == RecoveryCondition::partial || condition == RecoveryCondition::partial_noise ||
-                       condition == RecoveryCondition::partial_noise_outliers;
+                       condition == RecoveryCondition::partial_noise_outliers || condition == RecoveryCondition::partial_noise_clutter;
   if (partial) {
     const Eigen::Vector3d seed_point = points.col(static_cast<Eigen::Index>(rng.index(static_cast<std::uint64_t>(points.cols()))));
     std::vector<Eigen::Index> order(static_cast<std::size_t>(points.cols()));
@@ -107,7 +112,8 @@ inline RecoveryCase make_recovery_case(RecoveryCondition condition, std::uint64_
     for (Eigen::Index i = 0; i < keep; ++i) kept.col(i) = points.col(order[static_cast<std::size_t>(i)]);
     points = kept;
   }
-  if (condition == RecoveryCondition::partial_noise || condition == RecoveryCondition::partial_noise_outliers) {
+  if (condition == RecoveryCondition::partial_noise || condition == RecoveryCondition::partial_noise_outliers ||
+      condition == RecoveryCondition::partial_noise_clutter) {
     const double amplitude = 0.05 * m.scale.x();
     for (Eigen::Index i = 0; i < points.cols(); ++i)
       for (int d = 0; d < 3; ++d) points(d, i) += rng.uniform(-amplitude, amplitude);
@@ -119,6 +125,25 @@ inline RecoveryCase make_recovery_case(RecoveryCondition condition, std::uint64_
     const Eigen::Vector3d t = m.world_T_shape.translation();
     for (Eigen::Index i = 0; i < extra; ++i)
       for (int d = 0; d < 3; ++d) with(d, points.cols() + i) = t(d) + std::sqrt(2.0) * rng.normal();
+    points = with;
+  }
+  if (condition == RecoveryCondition::partial_noise_clutter) {
+    const auto extra = static_cast<Eigen::Index>(0.4 * static_cast<double>(points.cols()));
+    const Eigen::Vector3d low = points.rowwise().minCoeff(), high = points.rowwise().maxCoeff();
+    const Eigen::Vector3d mean = points.rowwise().mean();
+    const Points3 centred = points.colwise() - mean;
+    const Eigen::Matrix3d spread = (centred * centred.transpose() / static_cast<double>(points.cols())).llt().matrixL();
+    Points3 with(3, points.cols() + extra);
+    with.leftCols(points.cols()) = points;
+    for (Eigen::Index i = 0; i < extra; ++i) {
+      if (i % 2 == 0) {
+        const Eigen::Vector3d u = uniform_vector(rng, -0.5, 1.5);
+        with.col(points.cols() + i) = low + u.cwiseProduct(high - low);
+      } else {
+        const double z = rng.normal(), y = rng.normal(), x = rng.normal();
+        with.col(points.cols() + i) = mean + spread * Eigen::Vector3d(x, y, z);
+      }
+    }
     points = with;
   }
   out.cloud = points;
