@@ -22,10 +22,10 @@ enum class FitBackend { native, ceres };
 /// Where the mixture expects stray points.
 enum class OutlierModel {
   /// Uniform over the cloud's bounding box in its principal frame (EMS's). Chosen by measurement
-  /// on the recovery protocol and the generated scans (docs/superquadric.md).
+  /// on the recovery protocol's outlier and clutter conditions (docs/superquadric.md).
   uniform_box,
-  /// Half uniform over that box grown to twice its size, half a Gaussian with the cloud's mean and
-  /// covariance: more density near the object, less far out.
+  /// Half uniform over the cloud's axis-aligned bounding box grown to twice its size, half a
+  /// Gaussian with the cloud's mean and covariance: more density near the object, less far out.
   box_and_gaussian,
 };
 
