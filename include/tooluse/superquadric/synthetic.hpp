@@ -58,6 +58,16 @@ inline Points3 thin_on_grid(const Points3& points, double cell) {
   return out;
 }
 
+/// `points` and 40 % as many again, the i-th of them drawn by `draw(i)`.
+template <class Draw>
+Points3 with_stray_points(const Points3& points, Draw draw) {
+  const auto extra = static_cast<Eigen::Index>(0.4 * static_cast<double>(points.cols()));
+  Points3 with(3, points.cols() + extra);
+  with.leftCols(points.cols()) = points;
+  for (Eigen::Index i = 0; i < extra; ++i) with.col(points.cols() + i) = draw(i);
+  return with;
+}
+
 struct RecoveryCase {
   SuperquadricModel truth;
   Points3 cloud;
@@ -119,32 +129,23 @@ inline RecoveryCase make_recovery_case(RecoveryCondition condition, std::uint64_
       for (int d = 0; d < 3; ++d) points(d, i) += rng.uniform(-amplitude, amplitude);
   }
   if (condition == RecoveryCondition::partial_noise_outliers || condition == RecoveryCondition::complete_outliers) {
-    const auto extra = static_cast<Eigen::Index>(0.4 * static_cast<double>(points.cols()));
-    Points3 with(3, points.cols() + extra);
-    with.leftCols(points.cols()) = points;
     const Eigen::Vector3d t = m.world_T_shape.translation();
-    for (Eigen::Index i = 0; i < extra; ++i)
-      for (int d = 0; d < 3; ++d) with(d, points.cols() + i) = t(d) + std::sqrt(2.0) * rng.normal();
-    points = with;
+    points = with_stray_points(points, [&](Eigen::Index) {
+      Eigen::Vector3d p;
+      for (int d = 0; d < 3; ++d) p(d) = t(d) + std::sqrt(2.0) * rng.normal();
+      return p;
+    });
   }
   if (condition == RecoveryCondition::partial_noise_clutter) {
-    const auto extra = static_cast<Eigen::Index>(0.4 * static_cast<double>(points.cols()));
     const Eigen::Vector3d low = points.rowwise().minCoeff(), high = points.rowwise().maxCoeff();
     const Eigen::Vector3d mean = points.rowwise().mean();
     const Points3 centred = points.colwise() - mean;
     const Eigen::Matrix3d spread = (centred * centred.transpose() / static_cast<double>(points.cols())).llt().matrixL();
-    Points3 with(3, points.cols() + extra);
-    with.leftCols(points.cols()) = points;
-    for (Eigen::Index i = 0; i < extra; ++i) {
-      if (i % 2 == 0) {
-        const Eigen::Vector3d u = uniform_vector(rng, -0.5, 1.5);
-        with.col(points.cols() + i) = low + u.cwiseProduct(high - low);
-      } else {
-        const double z = rng.normal(), y = rng.normal(), x = rng.normal();
-        with.col(points.cols() + i) = mean + spread * Eigen::Vector3d(x, y, z);
-      }
-    }
-    points = with;
+    points = with_stray_points(points, [&](Eigen::Index i) -> Eigen::Vector3d {
+      if (i % 2 == 0) return low + uniform_vector(rng, -0.5, 1.5).cwiseProduct(high - low);
+      const double z = rng.normal(), y = rng.normal(), x = rng.normal();
+      return mean + spread * Eigen::Vector3d(x, y, z);
+    });
   }
   out.cloud = points;
   return out;
