@@ -25,8 +25,9 @@ TEST_CASE("the head camera sees generated containers within bounds", "[episode][
       }
       CHECK(std::isfinite(c.opening_error_deg + c.rim_centre_error + c.rim_radius_error + c.depth_error + c.depth_bound));
     }
-  // 54 scans; on gen:all:100-199 at three seeds 95.8 % were within bounds (docs/perception.md)
-  CHECK(within >= 0.9 * scans);
+  // 54 scans; on gen:all:100-199 at three seeds 97.9 % were within bounds (docs/perception.md),
+  // against the issue's 98 %
+  CHECK(within >= 0.95 * scans);
 }
 
 TEST_CASE("a generated name is an episode object: the body clean, the camera's mesh with its defects", "[episode][corpus]") {

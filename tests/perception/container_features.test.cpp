@@ -86,6 +86,36 @@ TEST_CASE("containers: single-view scans from the robot's side", "[perception][c
   }
 }
 
+TEST_CASE("containers: a plate's shallow bottom is read through the camera's noise at the head's range", "[perception][container][scan]") {
+  // 15 mm deep, seen from 1.2 m: the scanner's depth noise there (about 2 mm along the ray) is the
+  // size of the 15 % tolerance, and the highest point of a cell sits two of its sigmas high.
+  tooluse::LabelledObject plate{"plate", {{"plate", tooluse::make_vessel({{0, 0}, {0.08, 0}, {0.11, 0.012}, {0.125, 0.015}}, 0.004, 64)}}};
+  const double true_depth = 0.015;
+  p::PerceptionOptions options;
+  options.container.opening_within = {Vector3d::UnitZ(), 30.0 * std::numbers::pi / 180};
+  for (std::uint64_t seed = 0; seed < 5; ++seed) {
+    const auto cloud = test_support::scanned_cloud(plate, Vector3d(-0.7, 0.1 * static_cast<double>(seed), 0.9), seed, 1.2);
+    const auto r = p::perceive_container(cloud.points, options);
+    INFO("seed " << seed << ": depth " << r.model.depth);
+    REQUIRE_FALSE(r.model.depth_is_lower_bound);
+    CHECK(std::abs(r.model.depth - true_depth) < 0.08 * true_depth);
+    CHECK(std::abs(r.model.rim.centre.z() - true_depth) < 0.002);
+  }
+}
+
+TEST_CASE("containers: a tall bucket's far wall seen past its near one is no bottom", "[perception][container][scan]") {
+  // 30 cm deep, 22 cm across: from 50 degrees above, the near wall's shadow (25 cm) covers the floor.
+  tooluse::LabelledObject bucket{"bucket", {{"bucket", tooluse::make_vessel({{0, 0}, {0.095, 0}, {0.11, 0.3}}, 0.004, 64)}}};
+  p::PerceptionOptions options;
+  options.container.opening_within = {Vector3d::UnitZ(), 30.0 * std::numbers::pi / 180};
+  const auto cloud = test_support::scanned_cloud(bucket, Vector3d(-0.64, 0.0, 0.77), 2, 1.0);
+  const auto r = p::perceive_container(cloud.points, options);
+  INFO("depth " << r.model.depth);
+  CHECK(r.model.depth_is_lower_bound);
+  CHECK(r.model.depth < 1.05 * 0.3);  // a bound from the lowest single points seen, noise and all
+  CHECK(p::depth_bound(r.model) > 0.3);
+}
+
 TEST_CASE("containers: moved and upside-down clouds give the moved rim", "[perception][container]") {
   const auto c = tooluse::kitchen_container("bowl");
   const auto cloud = test_support::complete_cloud(c.object, 8000, 5);

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <numbers>
 #include <optional>
@@ -254,7 +255,9 @@ inline Rim fit_rim(const Points3& points, const RimBand& band, double voxel_size
     return std::sqrt(sum / static_cast<double>(std::max<std::size_t>(kept.size(), 1)));
   };
   r.rms = rms(s);
-  if (r.coverage >= 0.7 && kept.size() >= 24) {
+  // From half the circumference on (where the warning below stops), measured on the generated
+  // corpus: 0.7 left oval dishes seen on one side fitted as circles, their centres 2-5 cm off.
+  if (r.coverage >= 0.5 && kept.size() >= 24) {
     // Start the superellipse along the rim points' principal axis, so a and b need not swap.
     Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
     for (const auto& p : kept) cov += (p - circle.head<2>()) * (p - circle.head<2>()).transpose();
@@ -288,6 +291,25 @@ inline std::vector<Vector3> near_circle(const Points3& points, const std::vector
   return near;
 }
 
+/// The normal of the plane through `near`, refitted without the points more than three MADs (and
+/// a voxel) off it: a notch in the rim (a hole, a chip) drops its points below the plane and
+/// would tilt a least-squares one.
+inline Vector3 trimmed_plane_normal(std::vector<Vector3> near, double voxel_size) {
+  PrincipalAxes plane = principal_axes(to_points(near));
+  for (int round = 0; round < 3; ++round) {
+    std::vector<double> off;
+    for (const Vector3& q : near) off.push_back(std::abs(plane.axes.col(2).dot(q - plane.centroid)));
+    const double gate = std::max(3 * 1.4826 * median(off), voxel_size);
+    std::vector<Vector3> kept;
+    for (std::size_t k = 0; k < near.size(); ++k)
+      if (off[k] <= gate) kept.push_back(near[k]);
+    if (kept.size() < 8 || kept.size() == near.size()) break;
+    near = std::move(kept);
+    plane = principal_axes(to_points(near));
+  }
+  return plane.axes.col(2);
+}
+
 /// The crest again across the plane through its points near `circle`, until the axis settles
 /// (a crest across a wrong axis still lies mostly on the rim), at most 20 degrees from
 /// `opening_up` and within the cone when that is.
@@ -297,7 +319,7 @@ inline RimBand settled_crest(const Points3& points, RimBand crest, Rim circle, c
   for (int round = 0; round < 4; ++round) {
     const std::vector<Vector3> near = near_circle(points, crest.points, circle, voxel_size);
     if (near.size() < 8) break;
-    Vector3 normal = principal_axes(to_points(near)).axes.col(2);
+    Vector3 normal = trimmed_plane_normal(near, voxel_size);
     if (normal.dot(crest.up) < 0) normal = -normal;
     if (!(normal.dot(opening_up) > std::cos(20.0 * std::numbers::pi / 180) && (!keep_in_cone || opening_within.admits(normal)))) break;
     const bool settled = normal.dot(crest.up) > std::cos(0.5 * std::numbers::pi / 180);
@@ -371,34 +393,115 @@ struct InnerBottom {
   double depth = 0, confidence = 0;
 };
 
-/// The inner bottom: the highest surface under the aperture's middle (the inside, not the outside
-/// underneath), its low end; the confidence is the share of the aperture's middle seen. Nothing
-/// when too little under the aperture is seen.
-inline std::optional<InnerBottom> inner_bottom(const Points3& points, const Rim& r, double cell) {
+using CellKey = std::pair<long, long>;
+using CellGrid = std::map<CellKey, double>;
+
+/// Each cell's `pick` (a max or a min) over its 3 x 3 neighbourhood.
+template <class Pick>
+CellGrid over_neighbours(const CellGrid& grid, Pick pick) {
+  CellGrid out;
+  for (const auto& [key, h] : grid) {
+    double v = h;
+    for (long dx = -1; dx <= 1; ++dx)
+      for (long dy = -1; dy <= 1; ++dy)
+        if (const auto it = grid.find({key.first + dx, key.second + dy}); it != grid.end()) v = pick(v, it->second);
+    out[key] = v;
+  }
+  return out;
+}
+
+/// Each cell's median over its (2 `half` + 1)^2 neighbourhood.
+inline CellGrid median_over(const CellGrid& grid, long half) {
+  CellGrid out;
+  for (const auto& [key, h] : grid) {
+    std::vector<double> around;
+    for (long dx = -half; dx <= half; ++dx)
+      for (long dy = -half; dy <= half; ++dy)
+        if (const auto it = grid.find({key.first + dx, key.second + dy}); it != grid.end()) around.push_back(it->second);
+    out[key] = median(std::move(around));
+  }
+  return out;
+}
+
+/// The points under the aperture within `reach` of its radius, by cell across the axis: (x, y,
+/// height over the rim).
+inline std::map<CellKey, std::vector<Vector3>> cells_under_aperture(const Points3& points, const Rim& r, double cell, double reach) {
   const Vector3& up = r.normal;
   const Vector3 e1 = up.unitOrthogonal(), e2 = up.cross(e1);
+  std::map<CellKey, std::vector<Vector3>> cells;
+  for (Eigen::Index i = 0; i < points.cols(); ++i) {
+    const Vector3 d = points.col(i) - r.centre;
+    const double x = e1.dot(d), y = e2.dot(d);
+    if (std::hypot(x, y) > reach * r.radius()) continue;
+    cells[{static_cast<long>(std::floor(x / cell)), static_cast<long>(std::floor(y / cell))}].emplace_back(x, y, up.dot(d));
+  }
+  return cells;
+}
+
+/// The height of the top surface under the aperture, cell by cell, smoothed.
+/// - A cell's own: the median of its points within a voxel of its highest, so that neither the
+///   noise (the highest point sits about two sigmas above the surface) nor the outside seen through
+///   a gap below it moves it.
+/// - A closing (the 3 x 3 highest, then the 3 x 3 lowest of that) fills a gap up to two cells
+///   wide and keeps a bowl's wide low end.
+/// - The 5 x 5 medians of that: from the head a cell's sigma is about a millimetre, the size of a
+///   plate's tolerance.
+inline CellGrid top_surface(const std::map<CellKey, std::vector<Vector3>>& cells, double voxel_size) {
+  CellGrid top;
+  for (const auto& [key, inside] : cells) {
+    double highest = -std::numeric_limits<double>::infinity();
+    for (const Vector3& q : inside) highest = std::max(highest, q.z());
+    std::vector<double> surface;
+    for (const Vector3& q : inside)
+      if (q.z() >= highest - voxel_size) surface.push_back(q.z());
+    top[key] = median(std::move(surface));
+  }
+  const CellGrid closed = over_neighbours(over_neighbours(top, [](double p, double q) { return std::max(p, q); }),
+                                          [](double p, double q) { return std::min(p, q); });
+  return median_over(closed, 2);
+}
+
+/// Whether the points of the cell's 3 x 3 neighbourhood lie on a surface flatter than 45 degrees:
+/// only that is a bottom (seen past a tall near wall, the far wall's foot may be all there is
+/// under the aperture).
+inline bool flat_around(const std::map<CellKey, std::vector<Vector3>>& cells, const CellKey& key) {
+  std::vector<Vector3> around;
+  for (long dx = -1; dx <= 1; ++dx)
+    for (long dy = -1; dy <= 1; ++dy)
+      if (const auto it = cells.find({key.first + dx, key.second + dy}); it != cells.end()) around.insert(around.end(), it->second.begin(), it->second.end());
+  return around.size() < 4 || std::abs(principal_axes(to_points(around)).axes.col(2).z()) >= std::cos(std::numbers::pi / 4);
+}
+
+/// The inner bottom: the top surface under the aperture's middle (the inside, not the outside
+/// underneath), flat enough to be one. Its height under the aperture centre, as the model states
+/// it, when enough of the middle (a quarter of the radius) is seen: a rim tilted by a few degrees
+/// would put a flat bottom's low end at one side. Else the low end of what is seen. A cell counts
+/// for its points: a sparse one at a gap's edge is a noisy one. The confidence is the share of the
+/// aperture's middle seen. Nothing when too little under the aperture is seen.
+inline std::optional<InnerBottom> inner_bottom(const Points3& points, const Rim& r, double cell, double voxel_size) {
+  const double middle = 0.25 * r.radius();
+  const auto in_middle = [&](const CellKey& key) {
+    return std::hypot((static_cast<double>(key.first) + 0.5) * cell, (static_cast<double>(key.second) + 0.5) * cell) <= middle;
+  };
   for (double reach : {0.5, 0.8}) {
-    std::map<std::pair<long, long>, double> top;
-    for (Eigen::Index i = 0; i < points.cols(); ++i) {
-      const Vector3 d = points.col(i) - r.centre;
-      const double x = e1.dot(d), y = e2.dot(d);
-      if (std::hypot(x, y) > reach * r.radius()) continue;
-      const std::pair<long, long> key{static_cast<long>(std::floor(x / cell)), static_cast<long>(std::floor(y / cell))};
-      const double h = up.dot(d);
-      const auto it = top.find(key);
-      if (it == top.end() || h > it->second) top[key] = h;
+    const auto cells = cells_under_aperture(points, r, cell, reach);
+    if (cells.size() < 3) continue;
+    std::vector<double> tops, central;
+    std::size_t flat_cells = 0, central_cells = 0;
+    for (const auto& [key, h] : top_surface(cells, voxel_size)) {
+      if (!flat_around(cells, key)) continue;
+      const std::size_t n = cells.at(key).size();
+      ++flat_cells;
+      tops.insert(tops.end(), n, h);
+      if (in_middle(key)) {
+        central.insert(central.end(), n, h);
+        ++central_cells;
+      }
     }
-    if (top.size() < 3) continue;
-    std::vector<double> tops;  // each cell's top over its 3 x 3 neighbourhood: gaps in the inner bottom do not show the outer one
-    for (const auto& [key, h] : top) {
-      double highest = h;
-      for (long dx = -1; dx <= 1; ++dx)
-        for (long dy = -1; dy <= 1; ++dy)
-          if (const auto it = top.find({key.first + dx, key.second + dy}); it != top.end()) highest = std::max(highest, it->second);
-      tops.push_back(highest);
-    }
-    const double area = static_cast<double>(top.size()) * cell * cell, disc = std::numbers::pi * std::pow(reach * r.radius(), 2);
-    return InnerBottom{-percentile(tops, 0.1), std::clamp(area / disc, 0.0, 1.0) * (reach == 0.5 ? 1.0 : 0.6)};
+    if (flat_cells < 3) continue;
+    const double area = static_cast<double>(flat_cells) * cell * cell, disc = std::numbers::pi * std::pow(reach * r.radius(), 2);
+    const bool centre_seen = static_cast<double>(central_cells) * cell * cell >= 0.3 * std::numbers::pi * middle * middle;
+    return InnerBottom{centre_seen ? -median(central) : -percentile(tops, 0.1), std::clamp(area / disc, 0.0, 1.0) * (reach == 0.5 ? 1.0 : 0.6)};
   }
   return std::nullopt;
 }
@@ -440,7 +543,7 @@ inline ContainerModel build_container_model(const Points3& points, double voxel_
   m.rim = detail::fit_rim(points, band, voxel_size);
   const Rim& r = m.rim;
   m.cavity = cavity_along(points, r.normal, cell);
-  if (const auto bottom = detail::inner_bottom(points, r, cell); bottom && bottom->confidence > 0) {
+  if (const auto bottom = detail::inner_bottom(points, r, cell, voxel_size); bottom && bottom->confidence > 0) {
     m.depth = bottom->depth;
     m.depth_confidence = bottom->confidence;
   } else {
