@@ -25,9 +25,20 @@ TEST_CASE("the head camera sees generated containers within bounds", "[episode][
       }
       CHECK(std::isfinite(c.opening_error_deg + c.rim_centre_error + c.rim_radius_error + c.depth_error + c.depth_bound));
     }
-  // 54 scans; on gen:all:100-199 at three seeds 97.9 % were within bounds (docs/perception.md),
-  // against the issue's 98 %
+  // 54 scans; on gen:all:100-199 at three seeds 98.2 % were within bounds (docs/perception.md)
   CHECK(within >= 0.95 * scans);
+}
+
+TEST_CASE("a rim is no wider than the cloud: a pan's handle edge is not taken for it", "[episode][perception][corpus]") {
+  // gen:pan:17, seed 0: a single-layer pan whose handle's edge, seen on a short arc, fitted a
+  // 1.5 m circle that outscored the real rim by its length
+  const GeneratedContainer g = corpus_container({"pan", 17});
+  const episode::EpisodeObject object{g.shape.object.name, g.shape.object.mesh(), std::nullopt, g.scanned};
+  const episode::ContainerPerceptionCheck c = episode::check_container_perception(object, g.shape.truth, episode::bundled_pr2(), {});
+  REQUIRE(c.perceived);
+  CHECK(c.rim_centre_error < 0.01);
+  CHECK(std::abs(c.rim_radius_error) < 0.01);
+  CHECK(c.within());
 }
 
 TEST_CASE("a generated name is an episode object: the body clean, the camera's mesh with its defects", "[episode][corpus]") {

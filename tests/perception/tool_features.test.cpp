@@ -2,6 +2,7 @@
 // index against the generator's part labels), the acting part per task, and the feature errors on
 // complete clouds and single-view scans; invariance to rigid motions; determinism.
 #include "tooluse/perception/pipeline.hpp"
+#include "tooluse/perception/tool.hpp"
 
 #undef CHECK  // glog's, defined through Ceres; these tests use Catch's
 #include <catch2/catch.hpp>
@@ -204,4 +205,45 @@ TEST_CASE("tools: bad clouds are refused or flagged with a reason", "[perception
   CHECK(one.model.parts.size() == 1);
   CHECK_FALSE(one.features.usable);
   CHECK(std::any_of(one.warnings.begin(), one.warnings.end(), [](const std::string& w) { return w.find("not split") != std::string::npos; }));
+}
+
+namespace {
+/// A 12 cm handle and a 5 cm head at +x: `tines` teeth of equal width and gap across 2.6 cm, or
+/// (0) a solid head with two slots closed 8 mm short of its end.
+tooluse::TriangleMesh fork_like(int tines) {
+  auto box_at = [](const Vector3d& size, const Vector3d& centre) {
+    return tooluse::transformed(tooluse::make_box(size), Eigen::Affine3d(Eigen::Translation3d(centre)));
+  };
+  tooluse::TriangleMesh mesh = box_at({0.12, 0.014, 0.005}, {0.06, 0, 0});
+  const double width = 0.026, thick = 0.003;
+  if (tines == 0) {  // the slots split the head across, between solid strips and a solid end
+    for (const double y : {-0.011, 0.0, 0.011}) mesh = tooluse::merged(mesh, box_at({0.042, 0.004, thick}, {0.141, y, 0}));
+    mesh = tooluse::merged(mesh, box_at({0.008, width, thick}, {0.166, 0, 0}));
+    return tooluse::merged(mesh, box_at({0.004, width, thick}, {0.122, 0, 0}));
+  }
+  const double tooth = width / (2 * tines - 1);
+  mesh = tooluse::merged(mesh, box_at({0.015, width, thick}, {0.1275, 0, 0}));
+  for (int k = 0; k < tines; ++k) mesh = tooluse::merged(mesh, box_at({0.035, tooth, thick}, {0.1525, -0.5 * width + (2 * k + 0.5) * tooth, 0}));
+  return mesh;
+}
+}  // namespace
+
+TEST_CASE("tools: a fork's tines are counted on its raw scan, and a fork does not cut", "[perception][tool][scan]") {
+  const tooluse::ScanPlan plan;
+  for (const int tines : {3, 4}) {
+    for (std::uint64_t seed = 0; seed < 3; ++seed) {
+      const auto r = p::perceive_tool(plan.scan_tool(fork_like(tines), seed), Task::cut);
+      INFO(tines << " tines, seed " << seed);
+      CHECK(r.model.end_teeth == tines);
+      CHECK_FALSE(r.features.usable);
+      CHECK_THAT(r.features.reason, Catch::Contains("tines"));
+    }
+  }
+  // slots that close before the end are not tines; the solid face still scrapes
+  for (std::uint64_t seed = 0; seed < 3; ++seed) {
+    const auto r = p::perceive_tool(plan.scan_tool(fork_like(0), seed), Task::scrape);
+    CHECK(r.model.end_teeth == 1);
+  }
+  p::ToolModel model;
+  CHECK_THROWS_WITH(p::count_end_teeth(model, tooluse::Points3::Zero(3, 2)), Catch::Contains("raw cloud"));
 }

@@ -47,6 +47,7 @@ inline nlohmann::json to_json(const ToolModel& model, const ToolFeatures& f) {
                         {"major_axis", to_json(f.major_axis)},
                         {"tool_T_task", to_json(f.tool_T_task)},
                         {"segmentation", model.segmentation},
+                        {"end_teeth", model.end_teeth},
                         {"parts", parts}};
   if (!f.usable) out["reason"] = f.reason;
   if (f.task == Task::cut) {

@@ -363,10 +363,14 @@ inline RimBand rim_crest(const Points3& points, const Vector3& opening_up, const
     } catch (const Error&) {  // too few points at the top: the crests may still do
     }
   }
+  // A rim lies within the cloud: a circle wider than it, through a short arc (a handle's edge),
+  // is no rim, however long the arc its radius makes of it.
+  const double widest = 0.5 * (points.rowwise().maxCoeff() - points.rowwise().minCoeff()).norm() + voxel_size;
   for (std::size_t k = 0; k < candidates.size(); ++k) {
     RimBand& candidate = candidates[k];
     if (candidate.points.size() < 8) continue;
     const Rim circle = fit_rim(points, candidate, voxel_size);
+    if (!(circle.radius() <= widest)) continue;
     const std::vector<Vector3> near = near_circle(points, candidate.points, circle, voxel_size);
     // the rim is the widest circle seen all around the opening: the length of its arcs with points
     const Vector3 e1 = circle.normal.unitOrthogonal(), e2 = circle.normal.cross(e1);

@@ -18,6 +18,7 @@ TOOLUSE_INLINE ToolPerception perceive_tool(const Eigen::Ref<const Points3>& raw
   out.segmentation = segment_parts(out.cloud, options.segment);
   out.model = build_tool_model(out.cloud.points, out.segmentation.labels, out.cloud.voxel_size, options.tool_model);
   out.model.segmentation = out.segmentation.method;
+  count_end_teeth(out.model, raw);
   out.features = tool_features(out.model, task, options.tool_features);
   out.warnings = out.cloud.warnings;
   out.warnings.insert(out.warnings.end(), out.model.warnings.begin(), out.model.warnings.end());

@@ -7,6 +7,7 @@
 // water when turned some way is a scoop (a spoon's bowl, a ladle's, a mug's body), a wide flat
 // part scrapes, a long flat part has a blade; the handle is long and round rather than flat.
 #include <Eigen/Geometry>
+#include <nanoflann.hpp>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -122,6 +123,76 @@ inline ToolModel build_tool_model(const Points3& points, Labels labels, double v
         }
   if (parts == 1) model.warnings.push_back("the tool was not split into parts: handle and head are guessed from its thinner end");
   return model;
+}
+
+namespace detail {
+/// The gaps of at least `gap` between the sorted `values`: (from, to) each.
+inline std::vector<std::pair<double, double>> gaps_of(std::vector<double> values, double gap) {
+  std::sort(values.begin(), values.end());
+  std::vector<std::pair<double, double>> out;
+  for (std::size_t k = 1; k < values.size(); ++k)
+    if (values[k] - values[k - 1] >= gap) out.emplace_back(values[k - 1], values[k]);
+  return out;
+}
+
+/// Teeth across one end of `raw` along `along`: the gaps across `across` in six slices 3 to 18 mm
+/// inside the end that hold in place along the band (a sparse or noisy end opens gaps too, but
+/// not the same ones slice after slice), counted when at least two hold in 4 of the 6 slices and
+/// one of them opens in the slice nearest the end (as a fork's do and a slotted turner's do not):
+/// then those gaps plus one, else 1.
+inline int teeth_at_end(const Points3& raw, const Vector3& along, const Vector3& across, double gap, double half_slice) {
+  std::vector<double> t(static_cast<std::size_t>(raw.cols()));
+  for (Eigen::Index i = 0; i < raw.cols(); ++i) t[static_cast<std::size_t>(i)] = along.dot(raw.col(i));
+  const double end = percentile(t, 0.998);  // a stray point beyond the end is not it
+  std::vector<std::vector<std::pair<double, double>>> slices;
+  for (int slice = 1; slice <= 6; ++slice) {
+    const double at = end - 0.003 * slice;
+    std::vector<double> w;
+    for (Eigen::Index i = 0; i < raw.cols(); ++i)
+      if (std::abs(t[static_cast<std::size_t>(i)] - at) <= half_slice) w.push_back(across.dot(raw.col(i)));
+    slices.push_back(gaps_of(std::move(w), gap));
+  }
+  const auto holds_in = [&](double middle) {
+    return std::count_if(slices.begin(), slices.end(), [&](const auto& gaps) {
+      return std::any_of(gaps.begin(), gaps.end(), [&](const auto& g) { return g.first <= middle && middle <= g.second; });
+    });
+  };
+  std::vector<std::pair<double, double>> lasting;  // distinct gaps that hold, as first seen
+  bool open_at_end = false;
+  for (std::size_t k = 0; k < slices.size(); ++k)
+    for (const auto& g : slices[k]) {
+      const double middle = 0.5 * (g.first + g.second);
+      if (holds_in(middle) < 4) continue;
+      open_at_end = open_at_end || k == 0;
+      if (std::none_of(lasting.begin(), lasting.end(), [&](const auto& seen) { return seen.first <= middle && middle <= seen.second; }))
+        lasting.push_back(g);
+    }
+  return lasting.size() >= 2 && open_at_end ? static_cast<int>(lasting.size()) + 1 : 1;
+}
+}  // namespace detail
+
+/// Counts the teeth across both ends of the tool on its raw cloud (the voxels close a fork's 3-6
+/// mm gaps) into `model.end_teeth`: the more of the two. A gap counts from 2.5 times the raw
+/// points' median spacing and 2 mm.
+inline void count_end_teeth(ToolModel& model, const Eigen::Ref<const Points3>& raw) {
+  require_finite_points(raw, "tool cloud");
+  if (raw.cols() < 8) throw Error("counting a tool's teeth needs its raw cloud (at least 8 points)");
+  const Points3 cloud = raw;
+  const nanoflann::KDTreeEigenMatrixAdaptor<Points3, 3, nanoflann::metric_L2_Simple, false> index(3, std::cref(cloud), 10);
+  std::vector<double> spacing;
+  for (Eigen::Index i = 0; i < cloud.cols(); i += std::max<Eigen::Index>(1, cloud.cols() / 2000)) {
+    std::array<Eigen::Index, 2> nearest{};
+    std::array<double, 2> squared{};
+    nanoflann::KNNResultSet<double, Eigen::Index> result(2);
+    result.init(nearest.data(), squared.data());
+    const Vector3 q = cloud.col(i);
+    index.index->findNeighbors(result, q.data(), nanoflann::SearchParams());
+    spacing.push_back(std::sqrt(squared[1]));
+  }
+  const double step = median(spacing);
+  const Vector3 along = model.axes.axes.col(0), across = model.axes.axes.col(1);
+  const double gap = std::max(2.5 * step, 0.002), half_slice = std::max(step, 0.00075);
+  model.end_teeth = std::max(detail::teeth_at_end(cloud, along, across, gap, half_slice), detail::teeth_at_end(cloud, -along, across, gap, half_slice));
 }
 
 namespace detail {
@@ -354,6 +425,12 @@ inline ToolFeatures tool_features(const ToolModel& model, Task task, const ToolF
   if (!f.usable)
     f.reason = "no part looks fit to " + std::string(to_string(task)) + " (best score " + std::to_string(f.task_score) + ", needs " +
                std::to_string(options.min_task_score) + ")";
+  // Tines are no edge. They still push butter along (the YCB fork scrapes in all 13 containers of
+  // the YCB sweep), so scraping is left to the face's score.
+  if (task == Task::cut && model.end_teeth >= 3) {
+    f.usable = false;
+    f.reason = "the tool ends in " + std::to_string(model.end_teeth) + " tines (a fork): no edge to cut with";
+  }
   const double band = options.band_voxels * model.voxel_size;
 
   const detail::Grasp g = detail::grasp_of(model, handle, head);

@@ -131,6 +131,9 @@ struct ToolModel {
   PrincipalAxes axes;             ///< of the whole tool
   double voxel_size = 0, diagonal = 0;
   std::string segmentation;       ///< which method produced the labels
+  /// Teeth across the tool's far end, counted on the raw cloud by `count_end_teeth` (a fork's
+  /// tines; 1 for a solid end, 0 when not counted).
+  int end_teeth = 0;
   std::vector<std::string> warnings;
 };
 
