@@ -84,3 +84,12 @@ TEST_CASE("YCB tools: the head, tip and grasp fall where the mesh has them", "[p
     if (t.task == Task::cut) CHECK(std::abs(f.blade_direction.value.dot(length)) > 0.95);
   }
 }
+
+TEST_CASE("YCB tools: the fork's four tines are counted on its scan, the other tools end solid", "[perception][ycb][scan]") {
+  const tooluse::ScanPlan plan;
+  for (const auto& [name, teeth] : {std::pair{"030_fork", 4}, {"031_spoon", 1}, {"032_knife", 1}, {"033_spatula", 1}}) {
+    INFO(name);
+    const auto r = p::perceive_tool(plan.scan_tool(ycb(name), 0), Task::cut);
+    CHECK(r.model.end_teeth == teeth);
+  }
+}
