@@ -12,7 +12,7 @@
 #include "tooluse/geometry/kitchen.hpp"
 #include "tooluse/geometry/mesh.hpp"
 #include "tooluse/perception/pipeline.hpp"
-#include "tooluse/perception/preprocess.hpp"
+#include "tooluse/perception/point_index.hpp"
 #include "tooluse/perception/rand_index.hpp"
 #include "tooluse/perception/tool.hpp"
 

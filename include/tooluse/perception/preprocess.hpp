@@ -4,7 +4,6 @@
 // the voxels (nearest neighbours by nanoflann).
 // Sizes default to fractions of the cloud's extent, so a mis-scaled cloud is processed in its own
 // units and flagged rather than ground to dust by a voxel size meant for metres.
-#include <nanoflann.hpp>
 #include <pcl/filters/voxel_grid.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
@@ -18,6 +17,7 @@
 #include "tooluse/core/error.hpp"
 #include "tooluse/core/statistics.hpp"
 #include "tooluse/geometry/points.hpp"
+#include "tooluse/perception/point_index.hpp"
 #include "tooluse/perception/types.hpp"
 
 namespace tooluse::perception {
@@ -33,30 +33,6 @@ inline std::optional<std::string> scale_warning(double diagonal) {
   if (diagonal < 0.01) return "cloud is " + std::to_string(diagonal) + " m across: smaller than a kitchen object; is it 10x off?";
   return std::nullopt;
 }
-
-/// A kd-tree (nanoflann) over the columns of a point set; the set must outlive it.
-class PointIndex {
- public:
-  explicit PointIndex(const Points3& points) : tree_(3, std::cref(points), 10) {}
-  PointIndex(const PointIndex&) = delete;
-  PointIndex& operator=(const PointIndex&) = delete;
-  /// The `count` columns nearest to q, nearest first, with their squared distances.
-  void nearest(const Vector3& q, int count, Eigen::Index* index, double* squared_distance) const {
-    nanoflann::KNNResultSet<double, Eigen::Index> result(static_cast<std::size_t>(count));
-    result.init(index, squared_distance);
-    tree_.index->findNeighbors(result, q.data(), nanoflann::SearchParams());
-  }
-  /// The column nearest to q.
-  Eigen::Index nearest(const Vector3& q) const {
-    Eigen::Index index = 0;
-    double squared_distance = 0;
-    nearest(q, 1, &index, &squared_distance);
-    return index;
-  }
-
- private:
-  nanoflann::KDTreeEigenMatrixAdaptor<Points3, 3, nanoflann::metric_L2_Simple, false> tree_;
-};
 
 /// The k nearest neighbours of every point of a cloud (itself first).
 class Neighbours {

@@ -7,7 +7,6 @@
 // water when turned some way is a scoop (a spoon's bowl, a ladle's, a mug's body), a wide flat
 // part scrapes, a long flat part has a blade; the handle is long and round rather than flat.
 #include <Eigen/Geometry>
-#include <nanoflann.hpp>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -22,6 +21,7 @@
 #include "tooluse/geometry/pca.hpp"
 #include "tooluse/geometry/points.hpp"
 #include "tooluse/perception/cavity.hpp"
+#include "tooluse/perception/point_index.hpp"
 #include "tooluse/perception/slicing.hpp"
 #include "tooluse/perception/types.hpp"
 #include "tooluse/superquadric/fit.hpp"
@@ -178,15 +178,12 @@ inline void count_end_teeth(ToolModel& model, const Eigen::Ref<const Points3>& r
   require_finite_points(raw, "tool cloud");
   if (raw.cols() < 8) throw Error("counting a tool's teeth needs its raw cloud (at least 8 points)");
   const Points3 cloud = raw;
-  const nanoflann::KDTreeEigenMatrixAdaptor<Points3, 3, nanoflann::metric_L2_Simple, false> index(3, std::cref(cloud), 10);
+  const PointIndex index(cloud);
   std::vector<double> spacing;
   for (Eigen::Index i = 0; i < cloud.cols(); i += std::max<Eigen::Index>(1, cloud.cols() / 2000)) {
     std::array<Eigen::Index, 2> nearest{};
     std::array<double, 2> squared{};
-    nanoflann::KNNResultSet<double, Eigen::Index> result(2);
-    result.init(nearest.data(), squared.data());
-    const Vector3 q = cloud.col(i);
-    index.index->findNeighbors(result, q.data(), nanoflann::SearchParams());
+    index.nearest(cloud.col(i), 2, nearest.data(), squared.data());
     spacing.push_back(std::sqrt(squared[1]));
   }
   const double step = median(spacing);
