@@ -300,6 +300,28 @@ TEST_CASE("bodies from meshes get their mass and inertia from the mesh", "[sim]"
   CHECK(body->getWorldTransform().getOrigin().z() < 1.0);
 }
 
+TEST_CASE("hulls and compound pieces are boxed by their vertices and the world's margin", "[sim]") {
+  // a 1 cm cube of vertices: Bullet's broadphase and its triangle queries use these boxes, so
+  // a box grown by anything but the margin makes every nearby triangle a test
+  sim::WorldOptions o;
+  o.table = false;
+  sim::World world(o);
+  tooluse::Points3 cube(3, 8);
+  for (int i = 0; i < 8; ++i) cube.col(i) = Vector3d((i & 1) * 0.01, ((i >> 1) & 1) * 0.01, ((i >> 2) & 1) * 0.01);
+  tooluse::TriangleMesh mesh;
+  mesh.vertices = cube;
+  mesh.faces = Eigen::Matrix3Xi::Zero(3, 1);
+  const Vector3d lo = Vector3d::Constant(-o.collision_margin), hi = Vector3d::Constant(0.01 + o.collision_margin);
+  auto expect_box = [&](const btCollisionObject* object, const Vector3d& offset) {
+    const Eigen::AlignedBox3d box = sim::bounding_box(object);
+    // a hull's box takes in its margin once more than the support mapping needs
+    CHECK((box.min() - (offset + lo)).cwiseAbs().maxCoeff() <= o.collision_margin + 1e-9);
+    CHECK((box.max() - (offset + hi)).cwiseAbs().maxCoeff() <= o.collision_margin + 1e-9);
+  };
+  expect_box(world.add_convex_hull("hull", mesh, 0.1, at(Vector3d(0, 0, 1))), Vector3d(0, 0, 1));
+  expect_box(world.add_compound("pieces", {cube}, 0.1, at(Vector3d(1, 0, 1))), Vector3d(1, 0, 1));
+}
+
 TEST_CASE("bad meshes and bad robot options give clear errors", "[sim]") {
   sim::World world;
   tooluse::TriangleMesh empty;

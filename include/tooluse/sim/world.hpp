@@ -268,7 +268,12 @@ class World {
 
   // -- for the robot builder --------------------------------------------------------------------
   btCollisionShape* own(std::unique_ptr<btCollisionShape> shape) {
-    if (shape->isConvex() && shape->getShapeType() != SPHERE_SHAPE_PROXYTYPE) shape->setMargin(options_.collision_margin);
+    if (shape->isConvex() && shape->getShapeType() != SPHERE_SHAPE_PROXYTYPE) {
+      shape->setMargin(options_.collision_margin);
+      // a hull caches its box with the margin it had (Bullet's 4 cm): left stale, every piece of
+      // a tool would query the container's triangles 4 cm around it
+      if (auto* cached = dynamic_cast<btPolyhedralConvexAabbCachingShape*>(shape.get())) cached->recalcLocalAabb();
+    }
     shapes_.push_back(std::move(shape));
     return shapes_.back().get();
   }
