@@ -24,3 +24,7 @@ target_link_libraries(bench_perception PRIVATE ${TOOLUSE_PIPELINE_LIB} tooluse::
 
 add_executable(bench_episode episode.bench.cpp)
 target_link_libraries(bench_episode PRIVATE ${TOOLUSE_PIPELINE_LIB} tooluse::mesh benchmark::benchmark tooluse_build_flags)
+
+find_package(mujoco REQUIRED)   # the peer measured beside Bullet on one grain scene
+add_executable(bench_grains grains.bench.cpp)
+target_link_libraries(bench_grains PRIVATE tooluse::sim mujoco::mujoco benchmark::benchmark tooluse_build_flags)

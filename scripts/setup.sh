@@ -23,7 +23,7 @@ packages=(
   libeigen3-dev libceres-dev liburdfdom-dev liburdfdom-headers-dev
   libpcl-dev libbullet-dev libbullet-extras-dev
   catch2 libbenchmark-dev libcli11-dev nlohmann-json3-dev libstb-dev libcairo2-dev libassimp-dev libnanoflann-dev parallel
-  liborocos-kdl-dev libalglib-dev   # peers measured by tests and benchmarks only
+  liborocos-kdl-dev libalglib-dev libmujoco-dev   # peers measured by tests and benchmarks only
 )
 
 install_deps() {

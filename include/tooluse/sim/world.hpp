@@ -73,6 +73,10 @@ struct WorldOptions {
   /// Collision margin of convex shapes. Bullet's default (4 cm) inflates every bounding box and
   /// makes shapes near a container's triangles cost many tests; 2 mm keeps contacts crisp.
   double collision_margin = 0.002;
+  /// Bullet's contact-breaking threshold, m (its default 0.02). Every moving body's broadphase
+  /// box is grown by it, so each 8 mm grain in a pile pairs with dozens of neighbours it does not
+  /// touch. Bullet keeps it for the whole process: a World sets it when it is built.
+  double contact_breaking_threshold = 0.02;
 };
 
 /// Surface properties of a body.
@@ -87,6 +91,9 @@ class World {
   explicit World(WorldOptions options = {}) : options_(options) {
     if (!(options_.physics_dt > 0) || options_.physics_dt > 0.05) throw Error("physics time step must be in (0, 0.05] s");
     if (!options_.gravity.allFinite()) throw Error("gravity must be finite");
+    if (!(options_.contact_breaking_threshold > 0) || options_.contact_breaking_threshold > 0.1)
+      throw Error("the contact-breaking threshold must be in (0, 0.1] m");
+    gContactBreakingThreshold = options_.contact_breaking_threshold;
     configuration_ = std::make_unique<btDefaultCollisionConfiguration>();
     dispatcher_ = std::make_unique<btCollisionDispatcher>(configuration_.get());
     broadphase_ = std::make_unique<btDbvtBroadphase>();
