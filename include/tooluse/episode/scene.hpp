@@ -69,6 +69,7 @@ struct EpisodeOptions {
   ScoopParameters scoop{};
   CutParameters cut{};
   sim::GrainsOptions grains{.count = 160, .radius = 0.008};
+  sim::PhysicsOptions physics{};
   /// Grains fill the container to this fraction of the height between its inner bottom and its
   /// spill level, so many as that takes (poured loose: 58 % of the volume), at most
   /// `max_grains`; 0: `grains.count` whatever the container. One count for every container

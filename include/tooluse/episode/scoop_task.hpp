@@ -30,6 +30,8 @@ struct Scoop {
   using Parameters = ScoopParameters;
   Parameters settings{};
 
+  /// 8 mm grains fall, pile and spill as they do at 2 ms.
+  double physics_dt() const { return 5e-3; }
   std::string name() const { return "scoop"; }
   std::string metric_name() const { return "grains held after the lift"; }
   bool needs_container() const { return true; }

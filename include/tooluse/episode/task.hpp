@@ -17,6 +17,8 @@
 //   sim::Metric verdict(const Stage&, const Material&) const
 // and may add
 //   double collision_cell(const perception::ToolPerception&, double cell) const   the tool's grid cell
+//   double physics_dt() const                                             s per physics step its material
+//                                                                         needs (sim::WorldOptions's 2 ms)
 //   double settle_seconds(const Stage&, const Material&) const            stillness before the skill (1 s)
 //   void after_settle(Stage&, Material&)                                  e.g. look at the material again
 //   void step(Stage&, Material&)                                          before every physics step

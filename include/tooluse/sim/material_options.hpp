@@ -23,6 +23,14 @@ struct ButterOptions {
   double grace_seconds = 1.0;   ///< the glue cannot break before this
 };
 
+/// How an episode's world steps and keeps contacts (copied into sim::WorldOptions, whose
+/// defaults these are, but for the step).
+struct PhysicsOptions {
+  double dt = 0;  ///< s per step; 0: the step the task's material needs (EpisodeTask's physics_dt)
+  int solver_iterations = 10;
+  double contact_breaking_threshold = 0.02;  ///< m, Bullet's
+};
+
 struct GrainsOptions {
   int count = 100;
   double radius = 0.015;  ///< the original's 15 mm; smaller grains suit smaller containers
