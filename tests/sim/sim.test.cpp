@@ -224,11 +224,16 @@ TEST_CASE("butter comes off above its breaking force and not below", "[sim][mate
 TEST_CASE("the block breaks where the blade passes and only there", "[sim][materials]") {
   sim::World world;
   const Vector3d bottom = world.options().table_top_centre;
-  sim::CuttableBlock block(world, bottom);
+  sim::BlockOptions options;
+  const bool sleeping = GENERATE(false, true);
+  if (sleeping) options.rest_speed = 0.005;
+  sim::CuttableBlock block(world, bottom, options);
   const Vector3d plane_point = bottom, plane_normal = Vector3d::UnitX();
   const int across_before = block.glue_across(plane_point, plane_normal);
   REQUIRE(across_before == 16);  // 8 rows x 2 layers
-  world.run_for(0.2);  // settle
+  world.run_for(sleeping ? 2.5 : 0.2);  // settle; Bullet puts an island to sleep after 2 s at rest
+  const auto asleep = std::count_if(block.spheres().begin(), block.spheres().end(), [](const btRigidBody* b) { return !b->isActive(); });
+  CHECK(asleep == (sleeping ? block.sphere_count() : 0));
   btRigidBody* blade = world.add_box("blade", Vector3d(0.001, 0.12, 0.04), 0.0, at(bottom + Vector3d(0, 0, 0.1)));
   blade->setCollisionFlags(blade->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
   // down at 5 cm/s until the blade's edge is 1 mm above the table

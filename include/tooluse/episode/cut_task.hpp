@@ -20,8 +20,6 @@ struct Cut {
   using Parameters = CutParameters;
   Parameters settings{};
 
-  /// Glued 16 mm spheres need no finer step (the glue's breaking impulse is its force times the step).
-  double physics_dt() const { return 5e-3; }
   std::string name() const { return "cut"; }
   std::string metric_name() const { return "glue joints left across the cut"; }
   bool needs_container() const { return false; }

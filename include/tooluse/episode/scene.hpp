@@ -83,7 +83,9 @@ struct EpisodeOptions {
   /// The block to cut. Friction 0.5, not the original's 0.1: the product with the table's 0.6 made
   /// 0.06, ice on steel, and a scanned knife's blade (10 mm thick) pushed the block across the
   /// table instead of parting it; 0.5 is food on a wooden board.
-  sim::BlockOptions block{.nx = 8, .ny = 6, .nz = 2, .radius = 0.008, .friction = 0.5};
+  /// It sleeps until the blade comes (rest speed 5 mm/s): the cut's steps cost half as much, and
+  /// generated and bundled blades and the YCB knife cut as they did awake (37 trials).
+  sim::BlockOptions block{.nx = 8, .ny = 6, .nz = 2, .radius = 0.008, .friction = 0.5, .rest_speed = 0.005};
   double tool_mass = 0.12;  ///< kg, of the held tool in the simulation
   ScanPlan scan{};
   /// Cell of the grid that splits the tool's mesh into convex pieces for the simulation: smaller

@@ -157,6 +157,7 @@ inline const std::vector<EpisodeSetting>& episode_settings() {
     s.push_back(setting("perception.min_task_score", "", "a part scored below this for the task leaves the tool unusable", [](EpisodeOptions& o) -> double& { return o.perception.tool_features.min_task_score; }, 0.0, 1.0));
     s.push_back(setting("perception.rim_band_voxels", "count", "voxels of the top band taken as a container's rim", [](EpisodeOptions& o) -> double& { return o.perception.container.rim_band_voxels; }, 0.25, 10.0));
     s.push_back(setting("block.friction", "", "of the block's spheres", [](EpisodeOptions& o) -> double& { return o.block.friction; }, 0.0, 10.0));
+    s.push_back(setting("block.rest_speed", "m/s", "the block sleeps slower than this until touched (0: never)", [](EpisodeOptions& o) -> double& { return o.block.rest_speed; }, 0.0, 1.0));
     return s;
   }();
   return all;

@@ -52,6 +52,10 @@ struct BlockOptions {
   double total_mass = 0.5;
   double friction = 0.1;
   double breaking_force = 2.0;  ///< N per glue joint
+  /// m/s: spheres slower than this (and spinning slower than this at their surface) for Bullet's
+  /// 2 s sleep as one island, solved by nothing, until something that moves touches the block;
+  /// 0: never.
+  double rest_speed = 0.0;
 };
 
 }  // namespace tooluse::sim

@@ -204,6 +204,10 @@ class CuttableBlock {
           T.translation() = world_p_bottom_centre + Eigen::Vector3d((i - (options.nx - 1) / 2.0) * d, (j - (options.ny - 1) / 2.0) * d,
                                                                     options.radius + k * d);
           spheres_.push_back(world.add_sphere("block", options.radius, m, T, {options.friction}));
+          if (options.rest_speed > 0) {
+            spheres_.back()->setSleepingThresholds(options.rest_speed, options.rest_speed / options.radius);
+            spheres_.back()->forceActivationState(ACTIVE_TAG);  // the world's bodies never sleep otherwise
+          }
         }
     const double impulse = options.breaking_force * world.dt();
     for (int k = 0; k < options.nz; ++k)
