@@ -3,13 +3,17 @@
 // Bullet simulation at 500 Hz with its material, then the verdict. The bundled scene of every
 // task and, when the assets folder exists, one YCB scene per task. Reported per episode: the
 // wall time (the benchmark's time), the simulated seconds, the real-time factor, and the wall
-// time of perception, of the rehearsal and of Bullet's steps. A failing episode is reported as
-// an error: a benchmark of it would time the wrong thing.
+// time of perception, of the rehearsal and of Bullet's steps; then the phase pictures and the
+// goal-distance plot `tooluse run --out` draws (pictures_ms, outside the benchmark's time) and
+// the real-time factor with them. A failing episode is reported as an error: a benchmark of it
+// would time the wrong thing.
 #include <benchmark/benchmark.h>
 
+#include <chrono>
 #include <filesystem>
 
 #include "tooluse/episode/episode.hpp"
+#include "tooluse/episode/picture.hpp"
 #include "tooluse/geometry/mesh_io.hpp"
 
 namespace {
@@ -17,8 +21,9 @@ namespace ep = tooluse::episode;
 using tooluse::Task;
 
 void run_scene(benchmark::State& state, Task task, const ep::EpisodeObject& tool, const std::optional<ep::EpisodeObject>& container) {
-  double simulated = 0, wall = 0, perception_ms = 0, rehearsal_ms = 0, physics_ms = 0;
+  double simulated = 0, wall = 0, perception_ms = 0, rehearsal_ms = 0, physics_ms = 0, pictures_ms = 0;
   int episodes = 0;
+  const auto pictures_dir = std::filesystem::temp_directory_path() / "tooluse_bench_episode";
   for (auto _ : state) {
     const ep::EpisodeResult r = ep::run_episode(task, tool, container);
     if (!r.success) {
@@ -28,12 +33,20 @@ void run_scene(benchmark::State& state, Task task, const ep::EpisodeObject& tool
     simulated += r.sim_time_s, wall += r.wall_time_s, perception_ms += r.perception_ms;
     rehearsal_ms += r.rehearsal_ms, physics_ms += r.physics_ms;
     ++episodes;
+    state.PauseTiming();
+    const auto start = std::chrono::steady_clock::now();
+    ep::save_phase_pictures(pictures_dir.string(), r, tool.mesh, container ? &container->mesh : nullptr);
+    ep::save_error_plot((pictures_dir / "goal_distance.png").string(), r);
+    pictures_ms += 1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    state.ResumeTiming();
   }
   state.counters["sim_s"] = simulated / episodes;
   state.counters["real_time_factor"] = simulated / wall;
   state.counters["perception_ms"] = perception_ms / episodes;
   state.counters["rehearsal_ms"] = rehearsal_ms / episodes;
   state.counters["physics_ms"] = physics_ms / episodes;
+  state.counters["pictures_ms"] = pictures_ms / episodes;
+  state.counters["real_time_factor_with_pictures"] = simulated / (wall + 1e-3 * pictures_ms);
 }
 
 void run_default_scene(benchmark::State& state, Task task) {
