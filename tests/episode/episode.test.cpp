@@ -170,6 +170,11 @@ TEST_CASE("a spatula wider than a mug's opening scrapes over it flat", "[skills]
   rim.a = rim.b = 0.08;  // the bowl's: the tilted head fits
   CHECK(skills::scrape_tilt(rim, 0.10, 0.08, p) == p.tilt);
   CHECK(skills::scrape_tilt(rim, 0.10, 0.0, p) == p.tilt);  // the head's width unknown
+  // a 20 cm blade over a plate 2 cm deep: tilted so that its tip, the heel on the rim, is on the bottom
+  rim.a = rim.b = 0.12;
+  const double plate_tilt = skills::scrape_tilt(rim, 0.20, 0.04, p, 0.02);
+  CHECK(0.20 * std::sin(plate_tilt) == Approx(0.02));
+  CHECK(skills::scrape_tilt(rim, 0.10, 0.04, p, 0.10) == p.tilt);  // a bowl deep enough for the tilt
 
   const auto r = episode::run_episode(Task::scrape, episode::kitchen_tool_object("spatula_flat"), episode::kitchen_container_object("mug"));
   INFO(r.reason);
@@ -393,6 +398,43 @@ TEST_CASE("a skill rehearsed on a perfect arm says which phase is out of reach",
   REQUIRE(far.has_value());
   CHECK(far->phase == "above");
   CHECK_THAT(far->reason, Catch::Contains("out of the arm's reach") && Catch::Contains("its goal"));
+}
+
+TEST_CASE("a scrape puts the material over the aperture, never past the far rim, and aims onto the rim", "[skills]") {
+  const auto robot = kinematics::parse_urdf(robots::pr2_urdf);
+  const auto chain = kinematics::Chain::build(robot, "base_link", "r_gripper_tool_frame");
+  const skills::ScrapeParameters p;
+  for (const std::string name : {"spatula_flat", "chef_knife"}) {
+    const skills::ToolInHand held = scanned_in_hand(name, Task::scrape);
+    const auto& f = held.features;
+    const double reach = std::abs((f.action_centre.value - f.heel.value).dot(f.major_axis.value));
+    for (const double radius : {0.04, 0.12}) {
+      skills::ScrapeScene scene;
+      scene.rim.centre = Eigen::Vector3d(0.65, -0.2, 0.75);
+      scene.rim.a = scene.rim.b = radius;
+      const auto skill = skills::make_scrape<8>(chain, held, scene, Eigen::Vector3d(0.45, -0.2, 0.9));
+      const skills::Goal& contact = skill.goals[1];
+      INFO(name << " over a rim of radius " << radius << ", the material " << reach << " m from the heel");
+      // the tool posed at the goal: its task frame at goal_R, the skill's tool point at the target
+      const Eigen::Matrix3d root_R_link = contact.goal_R * held.link_R_task().transpose();
+      const Eigen::Vector3d root_p_link = contact.target - root_R_link * skill.link_p_point;
+      const Eigen::Vector3d material = root_R_link * held.link_p(f.action_centre.value) + root_p_link;
+      const Eigen::Vector3d heel = root_R_link * held.link_p(f.heel.value) + root_p_link;
+      const auto from_centre = [&](const Eigen::Vector3d& v) { return std::hypot(v.x() - 0.65, v.y() + 0.2); };
+      // the point on the rim is the near rim point, a dead band below it
+      CHECK(from_centre(contact.target) == Approx(radius).margin(1e-9));
+      CHECK(contact.target.z() == Approx(0.75 - p.tolerances.position));
+      if (reach * std::cos(skills::scrape_tilt(scene.rim, skills::head_length(f), 0, p)) <= radius) {
+        // the tool crosses the rim where its heel is
+        const Eigen::Vector3d link_axis = held.link_T_tool.linear() * f.major_axis.value;
+        CHECK(std::abs((skill.link_p_point - held.link_p(f.heel.value)).dot(link_axis)) < 1e-9);
+      } else {
+        CHECK(from_centre(material) < 0.002);  // over the centre (the action centre lies off the axis by a little), the heel outside the rim
+        CHECK(from_centre(heel) > radius);
+      }
+      CHECK(from_centre(material) < radius);
+    }
+  }
 }
 
 TEST_CASE("a container out of reach brings the base closer, then is refused saying how far it came", "[skills][sim]") {

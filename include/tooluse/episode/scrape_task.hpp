@@ -44,6 +44,7 @@ struct Scrape {
     skills::ScrapeScene scene;
     scene.rim = stage.rim_in_root();
     scene.head_width = stage.action_part().extent(1);
+    scene.depth = stage.container->model.depth;  // a hidden bottom's lower bound tilts less
     return skills::make_scrape<N>(stage.robot.chain, stage.held, scene, stage.root_T_hand() * stage.held.features.heel.value, p);
   }
   /// Seen points beyond a rim point that make it no place to scrape on: a handle there takes the

@@ -91,6 +91,7 @@ struct Skill {
   std::vector<Goal> goals;
   Sequence sequence;
   std::string contact_with;  ///< what "contact" means for the phases that stop on it
+  Vector3d link_p_point = Vector3d::Zero();  ///< the tool point the goals' targets are for, in the held link
 };
 
 /// A skill whose phases each drive one tool point (`link_p_point`, in the held link) and the task
@@ -118,7 +119,7 @@ auto goal_skill(const kinematics::Chain& chain, const ToolInHand& tool, const Ve
   using S = control::PhaseSequence<N, decltype(goal_phase<N>(chain, *parameters, "", tool.link, link_p_point, link_R_task, slots[0],
                                                              tolerances, std::declval<const Stops&>()))...>;
   S sequence{phase(stops)...};
-  return Skill<S>{std::move(parameters), std::move(goals), std::move(sequence), std::move(contact_with)};
+  return Skill<S>{std::move(parameters), std::move(goals), std::move(sequence), std::move(contact_with), link_p_point};
 }
 
 namespace detail {
