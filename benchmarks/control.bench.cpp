@@ -18,8 +18,6 @@ using tooluse::bench::pr2_right_arm;
 using Vector8 = Eigen::Matrix<double, 8, 1>;
 using GiskardProblem = ctl::QpProblem<double, 21, 17>;
 
-constexpr double inf = std::numeric_limits<double>::infinity();
-
 /// The original layout at configuration q of the torso + right arm (the left arm's seven joints
 /// are controllables too, held by their limits and weights): hard rows are the joint position
 /// limits of the 11 joints that have them; soft rows are the tool's position and orientation.

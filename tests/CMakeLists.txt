@@ -1,6 +1,29 @@
 find_package(Catch2 2 REQUIRED)
 include(Catch)
 
+# A test binary of several files precompiles the library and system headers they include, once:
+# clang then also instantiates their templates once (CMake's PCH_INSTANTIATE_TEMPLATES), which is
+# where most of a test file's compile time goes. Catch is left out: the files #undef glog's CHECK
+# (tests/pch_prelude.hpp does it for the precompiled part) before they include it.
+option(TOOLUSE_TEST_PCH "Precompile the headers of test binaries of several files" ON)
+function(tooluse_test_precompiled_headers target)
+  if(NOT TOOLUSE_TEST_PCH OR ARGC LESS 3)
+    return()
+  endif()
+  set(headers "")
+  foreach(source IN LISTS ARGN)
+    file(STRINGS "${CMAKE_CURRENT_SOURCE_DIR}/${source}" includes REGEX "^#include [<\"]")
+    foreach(line IN LISTS includes)
+      string(REGEX REPLACE "^#include [<\"]([^>\"]+)[>\"].*" "\\1" header "${line}")
+      if(NOT header MATCHES "^catch2/" AND (line MATCHES "^#include <" OR header MATCHES "^tooluse/"))
+        list(APPEND headers "<${header}>")
+      endif()
+    endforeach()
+  endforeach()
+  list(REMOVE_DUPLICATES headers)
+  target_precompile_headers(${target} PRIVATE ${headers} "${CMAKE_CURRENT_SOURCE_DIR}/pch_prelude.hpp")
+endfunction()
+
 # tooluse_add_test(NAME name SOURCES ... LINK ... [ASSETS])
 # One Catch2 binary; its cases are registered with ctest one by one. ASSETS: registered only when
 # TOOLUSE_ASSETS_DIR exists.
@@ -18,6 +41,7 @@ function(tooluse_add_test)
   add_executable(${ARG_NAME} ${ARG_SOURCES})
   target_link_libraries(${ARG_NAME} PRIVATE ${ARG_LINK} Catch2::Catch2WithMain tooluse_build_flags)
   target_include_directories(${ARG_NAME} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  tooluse_test_precompiled_headers(${ARG_NAME} ${ARG_SOURCES})
   # Cases tagged [heavy] take minutes under the sanitizers (the thin-blade fit: 7 s in Release,
   # 694 s under ASan + UBSan) and run in the Release stage only.
   if(TOOLUSE_SANITIZE)

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "tooluse/expr/core.hpp"
+#include "tooluse/geometry/frames.hpp"
 
 namespace tooluse::expr {
 
@@ -207,8 +208,9 @@ inline LinkDirection world_direction(const kinematics::Chain& chain, const std::
   if (!std::isfinite(n) || n < 1e-12) throw Error("world_direction() on link '" + link + "' given a zero or non-finite direction");
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   const Eigen::Vector3d x = link_direction / n;
-  // any rotation whose x axis is the direction
-  T.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitX(), x).toRotationMatrix();
+  // any rotation whose x axis is the direction (Eigen's FromTwoVectors would instantiate an SVD
+  // in every file that includes this, 2.5 s of compiling each)
+  T.linear() = rotation_from_axes(0, x, 1, Eigen::Vector3d::UnitY());
   return {detail::LinkAnchor::on(chain, link, T)};
 }
 
