@@ -117,6 +117,37 @@ BENCHMARK(BM_RecoveryOutlierModel)
     ->Iterations(1)
     ->Unit(benchmark::kMillisecond);
 
+// How many points the final refinement needs, on seeds the tests do not use (2000-2199):
+// /<max_final_points>/<sampling>/<condition>.
+void BM_RecoveryFinalPoints(benchmark::State& state) {
+  sq::FitOptions options;
+  options.max_final_points = static_cast<int>(state.range(0));
+  const auto sampling = static_cast<sq::RecoverySampling>(state.range(1));
+  const auto condition = static_cast<sq::RecoveryCondition>(state.range(2));
+  constexpr int kCases = 200;
+  std::vector<sq::RecoveryCase> inputs;
+  for (int k = 0; k < kCases; ++k) inputs.push_back(sq::make_recovery_case(condition, 2000 + static_cast<std::uint64_t>(k), sampling));
+  int successes = 0;
+  std::vector<double> times;
+  for (auto _ : state) {
+    successes = 0;
+    times.clear();
+    for (const auto& c : inputs) {
+      const sq::FitResult r = sq::fit(c.cloud, options);
+      times.push_back(r.time_ms);
+      successes += sq::recovery_error(c.truth, r.model) < 0.05;
+    }
+  }
+  std::sort(times.begin(), times.end());
+  state.SetLabel(std::string(sq::to_string(sampling)) + ", " + std::string(sq::to_string(condition)));
+  state.counters["success_pct"] = 100.0 * successes / kCases;
+  state.counters["median_fit_ms"] = times[times.size() / 2];
+}
+BENCHMARK(BM_RecoveryFinalPoints)
+    ->ArgsProduct({{300, 500, 700, 1500}, {0, 1}, {0, 1, 2, 3, 4, 5}})
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
+
 }  // namespace
 
 BENCHMARK_MAIN();

@@ -1,13 +1,15 @@
 find_package(Catch2 2 REQUIRED)
 include(Catch)
 
-# A test binary of several files precompiles the library and system headers they include, once:
-# clang then also instantiates their templates once (CMake's PCH_INSTANTIATE_TEMPLATES), which is
-# where most of a test file's compile time goes. Catch is left out: the files #undef glog's CHECK
-# (tests/pch_prelude.hpp does it for the precompiled part) before they include it.
-option(TOOLUSE_TEST_PCH "Precompile the headers of test binaries of several files" ON)
+# A test binary marked PCH precompiles the library and system headers its files include, once:
+# clang then also instantiates their templates once (CMake's PCH_INSTANTIATE_TEMPLATES), where
+# most of a test file's compile time goes. Measured on test_episode's five files: 80 s of
+# compiling without, 64 s with; test binaries of two or three light files took longer with it.
+# Catch is left out: the files #undef glog's CHECK (tests/pch_prelude.hpp does it for the
+# precompiled part) before they include it.
+option(TOOLUSE_TEST_PCH "Precompile the headers of the test binaries marked PCH" ON)
 function(tooluse_test_precompiled_headers target)
-  if(NOT TOOLUSE_TEST_PCH OR ARGC LESS 3)
+  if(NOT TOOLUSE_TEST_PCH)
     return()
   endif()
   set(headers "")
@@ -24,11 +26,11 @@ function(tooluse_test_precompiled_headers target)
   target_precompile_headers(${target} PRIVATE ${headers} "${CMAKE_CURRENT_SOURCE_DIR}/pch_prelude.hpp")
 endfunction()
 
-# tooluse_add_test(NAME name SOURCES ... LINK ... [ASSETS])
+# tooluse_add_test(NAME name SOURCES ... LINK ... [ASSETS] [PCH])
 # One Catch2 binary; its cases are registered with ctest one by one. ASSETS: registered only when
-# TOOLUSE_ASSETS_DIR exists.
+# TOOLUSE_ASSETS_DIR exists. PCH: its files' includes precompiled (above).
 function(tooluse_add_test)
-  cmake_parse_arguments(ARG "ASSETS" "NAME" "SOURCES;LINK" ${ARGN})
+  cmake_parse_arguments(ARG "ASSETS;PCH" "NAME" "SOURCES;LINK" ${ARGN})
   if(ARG_ASSETS AND NOT EXISTS "${TOOLUSE_ASSETS_DIR}")
     message(STATUS "tooluse: ${ARG_NAME} not registered: no assets at ${TOOLUSE_ASSETS_DIR}")
     return()
@@ -41,7 +43,9 @@ function(tooluse_add_test)
   add_executable(${ARG_NAME} ${ARG_SOURCES})
   target_link_libraries(${ARG_NAME} PRIVATE ${ARG_LINK} Catch2::Catch2WithMain tooluse_build_flags)
   target_include_directories(${ARG_NAME} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  tooluse_test_precompiled_headers(${ARG_NAME} ${ARG_SOURCES})
+  if(ARG_PCH)
+    tooluse_test_precompiled_headers(${ARG_NAME} ${ARG_SOURCES})
+  endif()
   # Cases tagged [heavy] take minutes under the sanitizers (the thin-blade fit: 7 s in Release,
   # 694 s under ASan + UBSan) and run in the Release stage only.
   if(TOOLUSE_SANITIZE)
@@ -65,7 +69,7 @@ tooluse_add_test(NAME test_perception_tools SOURCES perception/tool_features.tes
 tooluse_add_test(NAME test_perception_containers SOURCES perception/container_features.test.cpp LINK ${TOOLUSE_PIPELINE_LIB})
 tooluse_add_test(NAME test_perception_assets SOURCES perception/ycb.test.cpp LINK ${TOOLUSE_PIPELINE_LIB} tooluse::mesh ASSETS)
 tooluse_add_test(NAME test_episode SOURCES episode/episode.test.cpp episode/outputs.test.cpp episode/robot.test.cpp episode/perception_check.test.cpp
-                 episode/scenes.test.cpp LINK ${TOOLUSE_PIPELINE_LIB})
+                 episode/scenes.test.cpp LINK ${TOOLUSE_PIPELINE_LIB} PCH)
 if(NOT TOOLUSE_SANITIZE)  # test_episode covers the same code under the sanitizers; these add heavier meshes and scenes
   tooluse_add_test(NAME test_episode_scenes SOURCES episode/scene_episodes.test.cpp LINK ${TOOLUSE_PIPELINE_LIB})
   tooluse_add_test(NAME test_episode_assets SOURCES episode/ycb_episodes.test.cpp episode/real_pr2_setup.test.cpp LINK ${TOOLUSE_PIPELINE_LIB} tooluse::mesh ASSETS)
