@@ -13,7 +13,8 @@
 # gen-scrape-varied (generated tools and containers, each container turned any way by the seed;
 # run it with SEEDS=3), gen-scrape-varied-knife (its chef's knife alone, the same way),
 # gen-scrape-heldout (the same kinds at indices 100 and 101, which no change was judged on; SEEDS=3),
-# gen-cut-blades (generated cleavers and table knives; SEEDS=3).
+# gen-cut-blades (generated cleavers and table knives; SEEDS=3), gen-scoop (generated ladles and
+# spoons with generated containers turned any way; SEEDS=3).
 # Perception checks (`tooluse eval-perception`, a table each): perception-dev (the generated
 # containers 0-33 of every kind), perception-heldout (100-199), tools-dev and tools-heldout (the
 # generated tools, the same ranges: segmentation, grasp, tip and fitness per task), three scan
@@ -32,6 +33,8 @@ ycb_containers="$Y/024_bowl/google_16k/textured.obj,$Y/025_mug/google_16k/textur
 gen_scrape_tools="gen:spatula:0-1,gen:turner:0,gen:scraper:0,gen:chef_knife:0,gen:serving_spoon:0"
 gen_containers="gen:bowl:0-1,gen:pan:0-1,gen:pot:0,gen:mug:0,gen:cup:0,gen:bucket:0,gen:dish:0,gen:plate:0"
 heldout_scrape_tools="gen:spatula:100-101,gen:turner:100,gen:scraper:100,gen:chef_knife:100,gen:serving_spoon:100"
+gen_scoop_tools="gen:ladle:0,gen:serving_spoon:0,gen:spoon:0"
+gen_scoop_containers="gen:bowl:0-1,gen:pot:0,gen:bucket:0,gen:pan:0,gen:mug:0,gen:jar:0,gen:dish:0"
 heldout_containers="gen:bowl:100-101,gen:pan:100-101,gen:pot:100,gen:mug:100,gen:cup:100,gen:bucket:100,gen:dish:100,gen:plate:100"
 
 sweep_arguments() {  # NAME → the trials arguments
@@ -44,6 +47,7 @@ sweep_arguments() {  # NAME → the trials arguments
     ycb-scoop) echo "--task scoop --tools $ycb_tools --containers $ycb_containers" ;;
     gen-scrape-varied) echo "--task scrape --tools $gen_scrape_tools --containers $gen_containers --set episode.container_yaw_spread=3.1416" ;;
     gen-scrape-heldout) echo "--task scrape --tools $heldout_scrape_tools --containers $heldout_containers --set episode.container_yaw_spread=3.1416" ;;
+    gen-scoop) echo "--task scoop --tools $gen_scoop_tools --containers $gen_scoop_containers --set episode.container_yaw_spread=3.1416" ;;
     gen-cut-blades) echo "--task cut --tools gen:cleaver:0-3,gen:table_knife:0-3" ;;
     gen-scrape-varied-knife) echo "--task scrape --tools gen:chef_knife:0 --containers $gen_containers --set episode.container_yaw_spread=3.1416" ;;
     *) echo "scripts/results.sh: no sweep '$1'" >&2; exit 2 ;;
