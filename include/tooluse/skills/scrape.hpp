@@ -1,8 +1,9 @@
 #pragma once
 // Scrape: material stuck to the tool's face is wiped off on a container's rim. The tool's heel
-// goes above the rim point nearest to it (or one turned from it about the rim's axis), down
-// onto the rim, then is dragged back along the tool's own major axis so that the face slides
-// over the rim and the rim pushes the material off towards the tip, into the container.
+// (or, for a head longer than the container is wide, a point nearer its tip) goes above the rim
+// point nearest to it (or one turned from it about the rim's axis), down onto the rim, then is
+// dragged back along the tool's own major axis so that the face slides over the rim and the rim
+// pushes the material off towards the tip, into the container.
 //
 // Beyond the published skill: the edge point is on the rim the container perception measured
 // (not the top of a fitted superparaboloid), the drag follows the tool's axis as it points
