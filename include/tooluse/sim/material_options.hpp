@@ -23,8 +23,8 @@ struct ButterOptions {
   double grace_seconds = 1.0;   ///< the glue cannot break before this
 };
 
-/// How an episode's world steps and keeps contacts (copied into sim::WorldOptions, whose
-/// defaults these are, but for the step).
+/// How an episode's world steps and keeps contacts, copied into sim::WorldOptions (whose
+/// solver and contact defaults are these; its step is its own).
 struct PhysicsOptions {
   double dt = 0;  ///< s per step; 0: the step the task's material needs (EpisodeTask's physics_dt)
   int solver_iterations = 10;

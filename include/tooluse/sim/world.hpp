@@ -16,6 +16,7 @@
 
 #include "tooluse/core/error.hpp"
 #include "tooluse/geometry/mesh.hpp"
+#include "tooluse/sim/material_options.hpp"
 
 namespace tooluse::sim {
 
@@ -69,14 +70,14 @@ struct WorldOptions {
   Eigen::Vector3d table_size{1.0, 1.6, 0.05};  ///< a slab
   Eigen::Vector3d table_top_centre{0.95, 0, 0.72};  ///< front edge 0.45 m ahead of a robot at the origin
   double table_friction = 0.6;
-  int solver_iterations = 10;
+  int solver_iterations = PhysicsOptions{}.solver_iterations;
   /// Collision margin of convex shapes. Bullet's default (4 cm) inflates every bounding box and
   /// makes shapes near a container's triangles cost many tests; 2 mm keeps contacts crisp.
   double collision_margin = 0.002;
   /// Bullet's contact-breaking threshold, m (its default 0.02). Every moving body's broadphase
   /// box is grown by it, so each 8 mm grain in a pile pairs with dozens of neighbours it does not
   /// touch. Bullet keeps it for the whole process: a World sets it when it is built.
-  double contact_breaking_threshold = 0.02;
+  double contact_breaking_threshold = PhysicsOptions{}.contact_breaking_threshold;
 };
 
 /// Surface properties of a body.
