@@ -1,9 +1,11 @@
 #include "tooluse/geometry/pool.hpp"
 
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <vector>
 
 #include "tooluse/geometry/primitives.hpp"
 
@@ -101,6 +103,33 @@ TEST_CASE("with the mesh, a pool fills the hollow under a jar's shoulder; throug
   const Pool leaking = tooluse::pool_up_to(holed, tooluse::height_map(holed, 0.004), level);
   CHECK(leaking.hidden_volume == 0.0);
   CHECK(leaking.volume == Approx(seen.volume).epsilon(1e-9));
+}
+
+TEST_CASE("a lattice over a pool leaves no hole a sphere of its radius could pass, and stays off the walls", "[geometry][pool]") {
+  const double inner = 0.10, r = 0.008, pitch = 1.8 * r;
+  const TriangleMesh pot = tooluse::make_vessel({{0, 0}, {inner, 0}, {inner, 0.16}}, 0.003, 64);
+  const tooluse::HeightMap map = tooluse::height_map(pot, 0.004);
+  const Pool pool = tooluse::pool_up_to(map, 0.08);
+  const std::vector<Eigen::Vector2d> lattice = tooluse::lattice_over(map, pool, pitch, r);
+  // a 64-gon's inner wall lies within 0.12 % of the radius; the map's cells put 4 mm on that
+  double farthest = 0;
+  for (const Eigen::Vector2d& p : lattice) farthest = std::max(farthest, p.norm());
+  CHECK(farthest + r <= inner + 0.004);
+  CHECK(static_cast<double>(lattice.size()) == Approx(kPi * (inner - r) * (inner - r) / (pitch * pitch)).epsilon(0.15));
+  // a sphere of radius r anywhere inside, at the lattice's height, overlaps a sphere of it or the wall
+  int free_places = 0;
+  for (double x = -inner; x <= inner; x += 0.002)
+    for (double y = -inner; y <= inner; y += 0.002) {
+      const Eigen::Vector2d q(x, y);
+      if (q.norm() > inner - r) continue;  // against the wall already
+      double nearest = std::numeric_limits<double>::infinity();
+      for (const Eigen::Vector2d& p : lattice) nearest = std::min(nearest, (p - q).norm());
+      free_places += nearest >= 2 * r;
+    }
+  CHECK(free_places == 0);
+  CHECK(tooluse::lattice_over(map, Pool{}, pitch, r).empty());
+  CHECK_THROWS_WITH(tooluse::lattice_over(map, pool, 0.0, r), Catch::Contains("pitch"));
+  CHECK_THROWS_WITH(tooluse::lattice_over(map, pool, pitch, 0.0), Catch::Contains("margin"));
 }
 
 TEST_CASE("a pool refuses what holds nothing and bad input, naming it", "[geometry][pool]") {

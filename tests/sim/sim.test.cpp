@@ -3,6 +3,8 @@
 #include <catch2/catch.hpp>
 
 #include "kinematics/test_support.hpp"
+#include "tooluse/geometry/pool.hpp"
+#include "tooluse/geometry/primitives.hpp"
 #include "tooluse/geometry/procedural.hpp"
 #include "tooluse/sim/materials.hpp"
 #include "tooluse/sim/recording.hpp"
@@ -201,6 +203,28 @@ TEST_CASE("grains at rest away from a moving body freeze, and wake when it comes
   CHECK(a.inside == 60);
   const Outcome b = run();
   CHECK(a.end == b.end);  // freezing and waking follow from the state alone
+}
+
+TEST_CASE("grains poured onto a bed rest on it, none passing below its top", "[sim][materials]") {
+  sim::World world;
+  const double inner = 0.06, top = 0.08;
+  const tooluse::TriangleMesh pot = tooluse::make_vessel({{0, 0}, {inner, 0}, {inner, 0.15}}, 0.003, 48);
+  const Vector3d origin = world.options().table_top_centre;
+  world.add_static_mesh("pot", pot, at(origin));
+  const tooluse::TriangleMesh placed = tooluse::transformed(pot, Eigen::Affine3d(Eigen::Translation3d(origin)));
+  const tooluse::HeightMap map = tooluse::height_map(placed, 0.004);
+  const tooluse::Pool below = tooluse::pool_up_to(map, origin.z() + top);
+  const sim::GrainsOptions options = BowlWithGrains::options(80, 0.0);
+  const sim::GrainBed bed(world, tooluse::lattice_over(map, below, 1.8 * options.radius, options.radius), origin.z() + top, options);
+  const sim::Grains grains(world, origin + Vector3d(0, 0, 0.16), 0.7 * inner, options);
+  world.run_for(2.5);
+  CHECK(bed.count() > 30);
+  for (const Vector3d& p : bed.positions()) CHECK(p.z() == Approx(origin.z() + top - options.radius).margin(1e-12));  // static
+  double lowest = std::numeric_limits<double>::infinity();
+  for (const Vector3d& p : grains.positions()) lowest = std::min(lowest, p.z() - origin.z());
+  CHECK(lowest > top - options.radius);  // through the layer it would be two radii lower
+  CHECK(lowest < top + 2 * options.radius);  // and it did fall onto it
+  CHECK_THROWS_WITH(sim::GrainBed(world, {Eigen::Vector2d(std::nan(""), 0)}, top, options), Contains("not finite"));
 }
 
 TEST_CASE("butter comes off above its breaking force and not below", "[sim][materials]") {

@@ -59,6 +59,10 @@ inline void to_json(nlohmann::json& j, const EpisodeResult& r) {
   if (r.grains_poured > 0) {
     j["grains_poured"] = r.grains_poured;
     j["grains_settled_in"] = r.grains_settled_in;
+    if (r.grains_bed > 0) {
+      j["grains_bed"] = r.grains_bed;
+      j["grains_bed_depth"] = r.grains_bed_depth;
+    }
   }
   j["wall_time_s"] = r.wall_time_s;
   j["perception_ms"] = r.perception_ms;
@@ -91,6 +95,8 @@ inline void from_json(const nlohmann::json& j, EpisodeResult& r) {
   r.sim_time_s = j.value("sim_time_s", 0.0);
   r.grains_poured = j.value("grains_poured", 0);
   r.grains_settled_in = j.value("grains_settled_in", 0);
+  r.grains_bed = j.value("grains_bed", 0);
+  r.grains_bed_depth = j.value("grains_bed_depth", 0.0);
   r.wall_time_s = j.value("wall_time_s", 0.0);
   r.perception_ms = j.value("perception_ms", 0.0);
   r.rehearsal_ms = j.value("rehearsal_ms", 0.0);

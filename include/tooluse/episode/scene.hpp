@@ -75,7 +75,10 @@ struct EpisodeOptions {
   /// `max_grains`; 0: `grains.count` whatever the container. One count for every container
   /// heaped the mugs and left a single layer in the pans.
   double grains_fill = 0.85;
+  /// Live grains at most. A fill that needs more rests them on a bed (`grains_bed`): one layer of
+  /// static grains, as deep as the rest would reach. Without it they are the bottom's `max_grains`.
   int max_grains = 600;
+  bool grains_bed = true;
   int min_grains_held = 3;
   /// Triangles of the container's collision mesh at most (within 2 cm clustering): Bullet's cost
   /// grows with the triangles near a body, and scans come with tens of thousands.
@@ -155,6 +158,8 @@ struct EpisodeResult {
   double material_radius = 0;          ///< of the grains or block spheres (butter: its half size)
   int grains_poured = 0;               ///< scoop: grains poured into the container
   int grains_settled_in = 0;           ///< scoop: of those, the grains in it once settled, before the skill
+  int grains_bed = 0;                  ///< scoop: static grains of the bed the live ones rest on (0: none)
+  double grains_bed_depth = 0;         ///< scoop: m from the container's top down to the bed's top
   double base_advance = 0;             ///< m the base stood closer to the table than usual
   bool out_of_reach = false;           ///< refused: the rehearsal found a goal the arm cannot reach
   Vector3d table_top_centre = Vector3d::Zero();

@@ -24,6 +24,7 @@ namespace tooluse::episode {
 struct Scoop {
   struct Material {
     std::optional<sim::Grains> grains;
+    std::optional<sim::GrainBed> bed;  ///< the top of what the fill packs below the live grains
     std::optional<double> contents_depth;  ///< the material's level below the rim, seen from the head
     std::vector<Eigen::AlignedBox3d> movers;  ///< the tool's pieces and the arm's links, refilled each step
   };
@@ -60,9 +61,23 @@ struct Scoop {
     sim::GrainsOptions go = options.grains;
     if (options.grains_fill > 0) {
       // the hollow under a jar's shoulder counts too, though it is not seen from above
-      const Pool fill = pool_up_to(c.mesh, map, brim.bottom + options.grains_fill * (brim.spill - brim.bottom));
+      const double fill_level = brim.bottom + options.grains_fill * (brim.spill - brim.bottom);
+      const Pool fill = pool_up_to(c.mesh, map, fill_level);
       const double grain_volume = 4.0 / 3.0 * std::numbers::pi * std::pow(go.radius, 3);
-      go.count = std::clamp(static_cast<int>(std::lround(0.58 * fill.volume / grain_volume)), 1, options.max_grains);
+      const auto grains_between = [&](double below) { return 0.58 * (fill.volume - pool_up_to(c.mesh, map, below).volume) / grain_volume; };
+      go.count = std::clamp(static_cast<int>(std::lround(grains_between(brim.bottom))), 1, options.max_grains);
+      if (options.grains_bed && grains_between(brim.bottom) > options.max_grains) {
+        // the live grains fill the top down to the level where `max_grains` of them fit
+        double deep = brim.bottom, shallow = fill_level;
+        for (int k = 0; k < 40 && shallow - deep > 1e-4; ++k) {
+          const double mid = 0.5 * (deep + shallow);
+          (grains_between(mid) > options.max_grains ? deep : shallow) = mid;
+        }
+        const Pool bed = pool_up_to(map, shallow);
+        material.bed.emplace(stage.world, lattice_over(map, bed, 1.8 * go.radius, go.radius), shallow, go);
+        stage.result.grains_bed = material.bed->count();
+        stage.result.grains_bed_depth = c.top - shallow;
+      }
     }
     const double mouth_radius = std::sqrt(brim.area / std::numbers::pi);
     if (!(0.7 * mouth_radius > go.radius))
@@ -74,7 +89,7 @@ struct Scoop {
   }
   /// Poured grains first fall from their column's top (a narrow mouth stacks them high).
   double settle_seconds(const Stage& stage, const Material& material) const {
-    const double bottom = stage.container->bottom;
+    const double bottom = material.bed ? stage.container->top - stage.result.grains_bed_depth : stage.container->bottom;
     double highest = bottom;
     for (const Vector3d& p : material.grains->positions()) highest = std::max(highest, p.z());
     return 1.5 + std::sqrt(2 * (highest - bottom) / 9.81);
@@ -92,7 +107,12 @@ struct Scoop {
                                       std::to_string(grains.count()) + " grains poured did not settle in the container");
     // the contents' level, seen from the head once the grains have settled: the scoop goes into
     // the material, wherever it lies, not to a bottom under a full container
-    const TriangleMesh seen = merged(c.mesh, spheres_mesh(grains.positions(), stage.options.grains.radius));
+    std::vector<Vector3d> spheres = grains.positions();
+    if (material.bed) {
+      const std::vector<Vector3d> bed = material.bed->positions();
+      spheres.insert(spheres.end(), bed.begin(), bed.end());
+    }
+    const TriangleMesh seen = merged(c.mesh, spheres_mesh(spheres, stage.options.grains.radius));
     material.contents_depth =
         perception::contents_depth(c.model, scan_mesh(seen, stage.head_views, stage.options.scan.camera, stage.options.seed + 2).points);
   }

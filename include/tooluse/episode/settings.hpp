@@ -128,7 +128,8 @@ inline const std::vector<EpisodeSetting>& episode_settings() {
     detail::add_stop_settings(s, "scoop.scoop", [](EpisodeOptions& o) -> control::StopConditions& { return o.scoop.scoop; });
     detail::add_stop_settings(s, "scoop.lift", [](EpisodeOptions& o) -> control::StopConditions& { return o.scoop.lift_stop; });
     s.push_back(setting("grains.fill", "", "fraction of the container's depth the grains fill (0: grains.count)", [](EpisodeOptions& o) -> double& { return o.grains_fill; }, 0.0, 1.0));
-    s.push_back(setting("grains.max_count", "count", "grains poured at most when filling", [](EpisodeOptions& o) -> int& { return o.max_grains; }, 1, 100000));
+    s.push_back(setting("grains.max_count", "count", "grains poured at most when filling (the live ones, with a bed)", [](EpisodeOptions& o) -> int& { return o.max_grains; }, 1, 100000));
+    s.push_back(setting("grains.bed", "", "a fill of more than grains.max_count rests them on one layer of static grains as deep as the rest would reach", [](EpisodeOptions& o) -> bool& { return o.grains_bed; }));
     s.push_back(setting("grains.count", "count", "grains poured when grains.fill is 0", [](EpisodeOptions& o) -> int& { return o.grains.count; }, 1, 100000));
     s.push_back(setting("grains.radius", "m", "of each grain", [](EpisodeOptions& o) -> double& { return o.grains.radius; }, 0.001, 0.1));
     s.push_back(setting("grains.mass", "kg", "of each grain", [](EpisodeOptions& o) -> double& { return o.grains.mass; }, 1e-6, 10.0));

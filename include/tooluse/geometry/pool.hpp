@@ -5,6 +5,7 @@
 // The map alone sees no hollow under a jar's shoulder; given the mesh as well, that hidden part
 // is found by flooding a voxel grid of the mesh's surface from the pool seen from above.
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -239,6 +240,51 @@ inline Pool pool_up_to(const TriangleMesh& mesh, const HeightMap& map, double le
   pool.hidden_volume = hidden;
   pool.volume += hidden;
   return pool;
+}
+
+/// Centres for a layer of spheres of radius `margin` over the pool's surface that reach no
+/// further than its edge and leave no hole a sphere that size passes: a square lattice of `pitch`
+/// (world x and y, one point on the pool's centroid; under two radii) where the spheres clear the
+/// edge, then, along the line where they just clear it, a point wherever none lies within
+/// 1.5 radii.
+inline std::vector<Eigen::Vector2d> lattice_over(const HeightMap& map, const Pool& pool, double pitch, double margin) {
+  if (!(pitch > 0) || !(margin > 0)) throw Error("pool lattice: the pitch and the margin must be positive");
+  const std::size_t nx = static_cast<std::size_t>(map.nx);
+  std::vector<char> in(map.top.size(), 0);
+  for (const int c : pool.cells) in[static_cast<std::size_t>(c)] = 1;
+  // clear: every cell within `margin` (a square of cells) is under the surface
+  const int reach = static_cast<int>(std::ceil(margin / map.cell - 1e-9));
+  std::vector<char> clear(map.top.size(), 0);
+  for (const int c : pool.cells) {
+    const int i = c % map.nx, j = c / map.nx;
+    bool all = true;
+    for (int b = j - reach; b <= j + reach && all; ++b)
+      for (int a = i - reach; a <= i + reach && all; ++a)
+        all = a >= 0 && b >= 0 && a < map.nx && b < map.ny && in[static_cast<std::size_t>(b) * nx + static_cast<std::size_t>(a)];
+    clear[static_cast<std::size_t>(c)] = all;
+  }
+  auto clear_at = [&](int i, int j) { return i >= 0 && j >= 0 && i < map.nx && j < map.ny && clear[static_cast<std::size_t>(j) * nx + static_cast<std::size_t>(i)]; };
+  std::vector<Eigen::Vector2d> out;
+  if (pool.cells.empty()) return out;
+  Eigen::AlignedBox2d box;
+  for (const int c : pool.cells) box.extend(map.centre(c % map.nx, c / map.nx));
+  const Eigen::Vector2i lo = ((box.min() - pool.centroid) / pitch).array().floor().cast<int>();
+  const Eigen::Vector2i hi = ((box.max() - pool.centroid) / pitch).array().ceil().cast<int>();
+  for (int v = lo.y(); v <= hi.y(); ++v)
+    for (int u = lo.x(); u <= hi.x(); ++u) {
+      const Eigen::Vector2d p = pool.centroid + pitch * Eigen::Vector2d(u, v);
+      if (clear_at(static_cast<int>(std::lround((p.x() - map.origin.x()) / map.cell)), static_cast<int>(std::lround((p.y() - map.origin.y()) / map.cell))))
+        out.push_back(p);
+    }
+  for (int j = 0; j < map.ny; ++j)
+    for (int i = 0; i < map.nx; ++i) {
+      if (!clear_at(i, j) || (clear_at(i + 1, j) && clear_at(i - 1, j) && clear_at(i, j + 1) && clear_at(i, j - 1))) continue;
+      const Eigen::Vector2d p = map.centre(i, j);
+      bool covered = false;
+      for (std::size_t k = 0; k < out.size() && !covered; ++k) covered = (out[k] - p).norm() < 1.5 * margin;
+      if (!covered) out.push_back(p);
+    }
+  return out;
 }
 
 /// The container filled to `fraction` of the height between its lowest inner point and its spill

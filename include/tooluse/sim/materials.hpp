@@ -3,11 +3,12 @@
 //   Butter: a small box stuck to the tool by a constraint that breaks above a force (after a grace
 //     period in which the arm gets going), then falls freely. Success: it ends in the container.
 //   Grains: spheres settled in a container before the skill. Success: the fraction held by the
-//     tool after the lift.
+//     tool after the lift. Below a live layer, a GrainBed stands for grains packed deeper.
 //   A cuttable block: a lattice of spheres glued to their neighbours by breakable constraints.
 //     Success: the blade's plane splits it, no unbroken glue crossing it.
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <cmath>
 #include <functional>
 #include <numeric>
 #include <vector>
@@ -184,6 +185,32 @@ class Grains {
   std::vector<double> still_seconds_;
   std::vector<bool> frozen_;
   std::vector<std::size_t> to_wake_;  // kept between steps: no allocation once warm
+};
+
+/// The top of grains packed below a live layer: one layer of static spheres of the grains' own
+/// radius and friction, centred a radius below `top` at `centres`. On a square lattice of pitch
+/// under two radii no grain passes between them, so what lies beneath needs no bodies at all.
+class GrainBed {
+ public:
+  GrainBed(World& world, const std::vector<Eigen::Vector2d>& centres, double top, const GrainsOptions& options) {
+    if (!(options.radius > 0)) throw Error("grain bed: the grains' radius must be positive");
+    if (!std::isfinite(top)) throw Error("grain bed: its top must be finite");
+    for (const Eigen::Vector2d& xy : centres) {
+      if (!xy.allFinite()) throw Error("grain bed: a sphere's centre is not finite");
+      Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+      T.translation() = Eigen::Vector3d(xy.x(), xy.y(), top - options.radius);
+      bodies_.push_back(world.add_sphere("grain bed", options.radius, 0.0, T, {options.friction, options.rolling_friction}));
+    }
+  }
+  int count() const { return static_cast<int>(bodies_.size()); }
+  std::vector<Eigen::Vector3d> positions() const {
+    std::vector<Eigen::Vector3d> out;
+    for (const btRigidBody* b : bodies_) out.push_back(to_eigen(b->getWorldTransform().getOrigin()));
+    return out;
+  }
+
+ private:
+  std::vector<btRigidBody*> bodies_;
 };
 
 class CuttableBlock {

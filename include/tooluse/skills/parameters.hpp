@@ -67,7 +67,9 @@ struct ScoopParameters {
   double min_depth = 0.0125;
   double immersion = 0.03;         ///< m the bowl's centre goes below the contents' surface, when it is seen
   double wall_clearance = 0.005;   ///< m kept between the head's ends and the rim
-  double min_sweep = 0.025;        ///< m of sweep a narrow container must leave (the bundled spoon in the bundled mug, 1.9 cm: none lifted)
+  /// m of sweep a narrow container must leave: the least measured (generated spoons in generated
+  /// mugs and cups, 3 seeds: 13 of 13 held 3 or more grains with 7.5 to 25 mm, 8 of 11 with more)
+  double min_sweep = 0.0075;
   /// rad about the vertical, from away-from-the-shoulder to the way the scoop sweeps (positive
   /// counter-clockwise seen from above). An episode tries other turns when this one is out of
   /// the arm's reach.
