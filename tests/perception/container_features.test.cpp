@@ -220,6 +220,19 @@ TEST_CASE("containers: the contents' level is the surface seen through the apert
   const auto above = p::contents_depth(empty, tooluse::scan_mesh(heap, view, tooluse::DepthCamera{}, 3).points);
   REQUIRE(above.has_value());
   CHECK(std::abs(*above + 0.01) < 0.004);
+  // through a jar's narrow neck the head's slant shows the contents off the middle only: a patch
+  // 2.3-2.9 cm off its axis, 5 cm down
+  const tooluse::TriangleMesh jar = tooluse::make_vessel({{0, 0}, {0.048, 0}, {0.048, 0.07}, {0.035, 0.085}, {0.035, 0.118}}, 0.003, 64);
+  const Vector3d mouth(0, 0, 0.118);
+  const auto slant = tooluse::look_at(mouth + Vector3d(-0.55, 0.2, 0.75), mouth);
+  const p::ContainerModel neck = p::perceive_container(tooluse::scan_mesh(jar, slant, tooluse::DepthCamera{}, 1).points).model;
+  REQUIRE(std::min(neck.rim.a, neck.rim.b) == Approx(0.035).margin(0.004));
+  tooluse::Points3 patch(3, 44);
+  for (int k = 0; k < 44; ++k) patch.col(k) = Vector3d(0.023 + 0.002 * (k % 4), -0.01 + 0.002 * (k / 4), 0.068);
+  CHECK_FALSE(p::contents_depth(neck, patch, 0.6, 10, 0.6).has_value());  // the middle alone sees nothing
+  const auto low = p::contents_depth(neck, patch);
+  REQUIRE(low.has_value());
+  CHECK(std::abs(*low - 0.05) < 0.004);
   // nothing seen through the aperture, and bad input
   const tooluse::Points3 beside = empty.points.colwise() + Vector3d(1.0, 0, 0);
   CHECK_FALSE(p::contents_depth(empty, beside).has_value());

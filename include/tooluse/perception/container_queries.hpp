@@ -27,27 +27,33 @@ inline double depth_bound(const ContainerModel& container) {
 /// How far below the rim the contents' surface lies, from a cloud taken with the contents in
 /// (the container's model and the cloud in one frame): the median height of the points seen
 /// through the middle of the aperture (within `inner_fraction` of the rim's smaller semi-axis),
-/// where only the contents or the bottom can be, never the wall. The bottom's depth when the
-/// container is empty; negative when the contents are heaped above the rim; nullopt when fewer
-/// than `min_points` are seen there (a mouth too narrow for the camera's angle).
+/// where only the contents or the bottom can be, never the wall. Through a narrow neck the head's
+/// slant shows the contents off the middle; with fewer than `min_points` there, the points within
+/// `neck_fraction` count (gen:jar:0 on scan seed 1: 1 point within 0.6, 33 within 0.85, their
+/// median 4.35 cm down against 4.1–4.4 cm where the middle was seen). The bottom's depth when
+/// the container is empty; negative when the contents are heaped above the rim; nullopt when
+/// fewer than `min_points` are seen there too.
 inline std::optional<double> contents_depth(const ContainerModel& container, const Points3& cloud, double inner_fraction = 0.6,
-                                            int min_points = 10) {
+                                            int min_points = 10, double neck_fraction = 0.85) {
   if (!cloud.allFinite()) throw Error("contents_depth: the cloud has a non-finite point");
-  if (!(inner_fraction > 0 && inner_fraction <= 1)) throw Error("contents_depth: inner_fraction must be in (0, 1]");
+  if (!(inner_fraction > 0 && inner_fraction <= 1) || !(neck_fraction > 0 && neck_fraction <= 1))
+    throw Error("contents_depth: inner_fraction and neck_fraction must be in (0, 1]");
   const Rim& r = container.rim;
   const Vector3 up = r.normal.normalized();
-  const double reach = inner_fraction * std::min(r.a, r.b);
   // a hidden bottom gives only a lower bound on the depth: contents may lie below it
   const double deepest = container.depth_is_lower_bound ? depth_bound(container) : container.depth;
-  std::vector<double> heights;
-  for (Eigen::Index i = 0; i < cloud.cols(); ++i) {
-    const Vector3 d = cloud.col(i) - r.centre;
-    const double h = up.dot(d);
-    // above the rim only as high as a heap could stand: the arm or a tool over the opening is not contents
-    if ((d - h * up).norm() < reach && h > -(deepest + 3 * container.voxel_size) && h < r.radius()) heights.push_back(h);
+  for (const double fraction : {inner_fraction, std::max(inner_fraction, neck_fraction)}) {
+    const double reach = fraction * std::min(r.a, r.b);
+    std::vector<double> heights;
+    for (Eigen::Index i = 0; i < cloud.cols(); ++i) {
+      const Vector3 d = cloud.col(i) - r.centre;
+      const double h = up.dot(d);
+      // above the rim only as high as a heap could stand: the arm or a tool over the opening is not contents
+      if ((d - h * up).norm() < reach && h > -(deepest + 3 * container.voxel_size) && h < r.radius()) heights.push_back(h);
+    }
+    if (static_cast<int>(heights.size()) >= min_points) return -percentile(std::move(heights), 0.5);
   }
-  if (static_cast<int>(heights.size()) < min_points) return std::nullopt;
-  return -percentile(std::move(heights), 0.5);
+  return std::nullopt;
 }
 
 /// The seen points that stand out beyond the rim at `edge` (a handle, a spout): farther out than
