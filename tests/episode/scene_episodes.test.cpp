@@ -1,5 +1,5 @@
 // Episodes in scenes unlike the default one: a long-handled pan turned with its handle towards
-// the arm, a wide bowl beyond the arm's reach.
+// the arm, a wide bowl beyond the arm's reach, a bucket filled deeper than its live grains reach.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <numbers>
@@ -41,4 +41,24 @@ TEST_CASE("a wide bowl beyond the arm's reach is scraped into from a base driven
   CHECK(r.success);
   CHECK(r.base_advance > 0);
   CHECK_FALSE(r.out_of_reach);
+}
+
+TEST_CASE("a bucket filled beyond the live grains' count rests them on a bed, as high as the fill says", "[skills][sim][corpus]") {
+  const std::string name = "gen:bucket:0";
+  const ContainerTruth truth = corpus_container(*parse_corpus_name(name)).shape.truth;
+  episode::EpisodeOptions o;
+  o.max_grains = 100;
+  o.max_sim_seconds = 0.1;  // the fill is what is judged, not the scoop
+  const auto r = episode::run_episode(Task::scoop, episode::kitchen_tool_object("gen:ladle:0"), episode::kitchen_container_object(name), o);
+  INFO(r.reason);
+  CHECK(r.grains_poured == 100);
+  CHECK(r.grains_settled_in == 100);
+  CHECK(r.grains_bed > 50);
+  // 100 loose grains (58 % of their volume) fill a layer over the mouth's area, down from the fill level
+  const double layer = 100 * (4.0 / 3.0) * std::numbers::pi * std::pow(o.grains.radius, 3) / 0.58 / (std::numbers::pi * truth.mouth_radius * truth.mouth_radius);
+  CHECK(r.grains_bed_depth == Approx((1 - o.grains_fill) * truth.depth + layer).margin(0.01));
+  o.grains_bed = false;
+  const auto bottom = episode::run_episode(Task::scoop, episode::kitchen_tool_object("gen:ladle:0"), episode::kitchen_container_object(name), o);
+  CHECK(bottom.grains_poured == 100);
+  CHECK(bottom.grains_bed == 0);
 }

@@ -2,16 +2,22 @@
 // index against the generator's part labels), the acting part per task, and the feature errors on
 // complete clouds and single-view scans; invariance to rigid motions; determinism.
 #include "tooluse/perception/pipeline.hpp"
+#include "tooluse/perception/preprocess.hpp"
+#include "tooluse/perception/segment.hpp"
 #include "tooluse/perception/tool.hpp"
 
 #undef CHECK  // glog's, defined through Ceres; these tests use Catch's
 #include <catch2/catch.hpp>
 #include <algorithm>
 #include <cstdio>
+#include <limits>
 #include <map>
 #include <numbers>
+#include <string>
+#include <vector>
 
 #include "perception_support.hpp"
+#include "tooluse/geometry/corpus.hpp"
 #include "tooluse/perception/rand_index.hpp"
 
 namespace p = tooluse::perception;
@@ -246,4 +252,33 @@ TEST_CASE("tools: a fork's tines are counted on its raw scan, and a fork does no
   }
   p::ToolModel model;
   CHECK_THROWS_WITH(p::count_end_teeth(model, tooluse::Points3::Zero(3, 2)), Catch::Contains("raw cloud"));
+}
+
+TEST_CASE("tools: where two segmentations explain a scan alike, the one with a part fit for the task is used", "[perception][tool][scan]") {
+  // gen:cleaver:1 scanned as an episode scans it, seed 1: one box for blade and handle together
+  // scores best, by less than the price of a part, and has no part fit to cut
+  const tooluse::GeneratedTool g = tooluse::corpus_tool(*tooluse::parse_corpus_name("gen:cleaver:1"));
+  const tooluse::Points3 cloud = tooluse::ScanPlan{}.scan_tool(g.scanned, 1);
+  const p::PerceptionOptions options;
+  const p::PreparedCloud prepared = p::preprocess(cloud, options.preprocess);
+  const p::Segmentation best = p::segment_parts(prepared, options.segment);
+  const double price = options.segment.part_price * prepared.diagonal;
+  double previous = -std::numeric_limits<double>::infinity();
+  const std::vector<p::Segmentation> others = p::equally_good_segmentations(prepared, best, options.segment);
+  CHECK_FALSE(others.empty());
+  for (const p::Segmentation& s : others) {
+    CHECK(s.score <= best.score + price);
+    CHECK(s.score >= previous);
+    CHECK_FALSE((s.method == best.method && s.parts == best.parts && s.score == best.score));
+    CHECK(static_cast<Eigen::Index>(s.labels.size()) == prepared.points.cols());
+    previous = s.score;
+  }
+  const p::ToolPerception r = p::perceive_tool(cloud, Task::cut, options);
+  INFO(r.features.reason);
+  REQUIRE(r.features.usable);
+  CHECK(r.model.parts.size() == 2);
+  CHECK((r.features.grasp_point.value - g.shape.truth.grasp_point).norm() < 0.02);
+  CHECK((r.features.tip.value - g.shape.truth.tip).norm() < 0.03);
+  if (best.parts == 1)
+    CHECK(std::any_of(r.warnings.begin(), r.warnings.end(), [](const std::string& w) { return w.find("one as good") != std::string::npos; }));
 }

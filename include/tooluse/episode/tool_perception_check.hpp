@@ -4,6 +4,7 @@
 // compared with the generator's parts, grasp, tip and fitness. `tooluse eval-perception --tools`
 // runs it over the generated corpus.
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -86,13 +87,21 @@ inline ToolPerceptionCheck check_tool_perception(const EpisodeObject& tool, cons
       ToolTaskCheck& c = check.tasks[t];
       c.task = kAllTasks[t];
       c.fit = truth.truth.suits(c.task);
-      const perception::ToolFeatures f = perception::tool_features(model, c.task, options.perception.tool_features);
+      perception::ToolFeatures f = perception::tool_features(model, c.task, options.perception.tool_features);
+      // refused on the shared model: perceived for this task alone, as an episode does, which
+      // may take a segmentation as good as the chosen one
+      std::optional<perception::ToolPerception> alone;
+      if (!f.usable) {
+        alone = perception::perceive_tool(cloud, c.task, options.perception);
+        if (alone->features.usable) f = alone->features;
+      }
+      const perception::ToolModel& used = alone && alone->features.usable ? alone->model : model;
       c.usable = f.usable;
       c.score = f.task_score;
       c.reason = f.reason;
       if (f.action_part < 0) continue;
       int head = 0;
-      const auto& acting = model.parts[static_cast<std::size_t>(f.action_part)].points;
+      const auto& acting = used.parts[static_cast<std::size_t>(f.action_part)].points;
       for (int i : acting) head += truth_of[static_cast<std::size_t>(i)] == truth.truth.head_part;
       c.head_found = 2 * head > static_cast<int>(acting.size());
       c.grasp_error = (f.grasp_point.value - truth.truth.grasp_point).norm();

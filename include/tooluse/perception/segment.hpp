@@ -235,4 +235,31 @@ inline Segmentation segment_parts(const PreparedCloud& cloud, const SegmentOptio
   return out;
 }
 
+/// The other candidates that explain the cloud as well as the chosen one: scored within the
+/// price of one part of it (what decides between one part more or less), best first, their
+/// boundaries refined. A cleaver's blade and handle, one box for both, score 0.00208 together and
+/// 0.00229 apart on one scan (the price: 0.00058): which wins is the scan's noise.
+inline std::vector<Segmentation> equally_good_segmentations(const PreparedCloud& cloud, const Segmentation& chosen, const SegmentOptions& options = {}) {
+  detail::PartCosts cost(cloud, options);
+  const double price = options.part_price * cloud.diagonal;
+  std::vector<std::size_t> order;
+  for (std::size_t k = 0; k < chosen.candidates.size(); ++k) {
+    const SegmentationCandidate& c = chosen.candidates[k];
+    const bool same = c.method == chosen.method && c.parts == chosen.parts && c.score == chosen.score;
+    if (!same && c.score <= chosen.score + price) order.push_back(k);
+  }
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return chosen.candidates[a].score < chosen.candidates[b].score; });
+  std::vector<Segmentation> out;
+  for (const std::size_t k : order) {
+    const SegmentationCandidate& c = chosen.candidates[k];
+    Segmentation s;
+    s.labels = c.parts > 1 && options.refine_boundaries ? detail::refined_labels(c.labels, c.parts, cloud, options, cost) : c.labels;
+    s.parts = c.parts;
+    s.method = c.method;
+    s.score = c.score;
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
 }  // namespace tooluse::perception
