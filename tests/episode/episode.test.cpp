@@ -370,9 +370,17 @@ TEST_CASE("in a narrow container the turned head stops with its tip clear of the
     CHECK(ahead(narrow.goals[3].target) == Approx(ahead(turned.target)).margin(1e-12));  // and the lift goes straight up
     CHECK(narrow.goals[3].target.z() == Approx(wide.goals[3].target.z()).margin(1e-12));
   }
+  // the rim that leaves the head `sweep` between going in and turning: its heel and tip as far
+  // in from the rim as the wall clearance asks
+  auto rim_leaving = [&](double sweep) {
+    return p.wall_clearance + 0.5 * (sweep + std::cos(p.scoop_pitch) * tip_ahead + std::cos(p.insert_pitch) * heel_behind);
+  };
+  scene.rim.a = scene.rim.b = rim_leaving(1.5 * p.min_sweep);
+  const auto just = skills::make_scoop<8>(chain, held, scene, p);
+  CHECK(ahead(just.goals[2].target) - ahead(just.goals[1].target) == Approx(1.5 * p.min_sweep).margin(1e-9));
   // too narrow to leave the head `min_sweep` between the near and the far rim, or to turn it at
   // all: refused with the numbers
-  for (const double radius : {0.04, 0.5 * tip_ahead}) {
+  for (const double radius : {rim_leaving(0.5 * p.min_sweep), 0.5 * tip_ahead}) {
     scene.rim.a = scene.rim.b = radius;
     CHECK_THROWS_WITH(skills::make_scoop<8>(chain, held, scene, p), Catch::Contains("too narrow for a head") && Catch::Contains("to sweep"));
   }
