@@ -65,8 +65,9 @@ struct Scoop {
       const Pool fill = pool_up_to(c.mesh, map, fill_level);
       const double grain_volume = 4.0 / 3.0 * std::numbers::pi * std::pow(go.radius, 3);
       const auto grains_between = [&](double below) { return 0.58 * (fill.volume - pool_up_to(c.mesh, map, below).volume) / grain_volume; };
-      go.count = std::clamp(static_cast<int>(std::lround(grains_between(brim.bottom))), 1, options.max_grains);
-      if (options.grains_bed && grains_between(brim.bottom) > options.max_grains) {
+      const double wanted = grains_between(brim.bottom);
+      go.count = std::clamp(static_cast<int>(std::lround(wanted)), 1, options.max_grains);
+      if (options.grains_bed && wanted > options.max_grains) {
         // the live grains fill the top down to the level where `max_grains` of them fit
         double deep = brim.bottom, shallow = fill_level;
         for (int k = 0; k < 40 && shallow - deep > 1e-4; ++k) {
