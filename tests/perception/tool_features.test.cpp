@@ -14,6 +14,8 @@
 #include <map>
 #include <numbers>
 #include <string>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 #include "perception_support.hpp"
@@ -281,4 +283,41 @@ TEST_CASE("tools: where two segmentations explain a scan alike, the one with a p
   CHECK((r.features.tip.value - g.shape.truth.tip).norm() < 0.03);
   if (best.parts == 1)
     CHECK(std::any_of(r.warnings.begin(), r.warnings.end(), [](const std::string& w) { return w.find("one as good") != std::string::npos; }));
+}
+
+TEST_CASE("tools: a tool is held by a part a hand closes round, at its end, and acts with its far end", "[perception][tool][scan]") {
+  // Scans, as an episode takes them, where the best-scoring pair held a spoon's bowl and cut with
+  // its flat handle, held a spoon's neck with the bowl behind the hand, or held a spatula's face
+  // and scooped with a hollow of its handle: each task the truth calls unfit is refused, and the
+  // fit one is held on the truth's handle.
+  struct Case {
+    const char* tool;
+    std::uint64_t seed;
+    Task refused, usable;
+  };
+  for (const Case& c : {Case{"gen:spoon:9", 0, Task::cut, Task::scoop}, Case{"gen:spoon:9", 1, Task::cut, Task::scoop},
+                        Case{"gen:spoon:19", 1, Task::cut, Task::scoop}, Case{"gen:ladle:26", 1, Task::cut, Task::scoop},
+                        Case{"gen:spatula:6", 0, Task::scoop, Task::scrape}, Case{"gen:scraper:2", 0, Task::scoop, Task::scrape}}) {
+    INFO(c.tool << " seed " << c.seed);
+    const tooluse::GeneratedTool g = tooluse::corpus_tool(*tooluse::parse_corpus_name(c.tool));
+    REQUIRE_FALSE(g.shape.truth.suits(c.refused));
+    REQUIRE(g.shape.truth.suits(c.usable));
+    const tooluse::Points3 cloud = tooluse::ScanPlan{}.scan_tool(g.scanned, c.seed);
+    const p::ToolPerception refused = p::perceive_tool(cloud, c.refused);
+    CHECK_FALSE(refused.features.usable);
+    const p::ToolPerception usable = p::perceive_tool(cloud, c.usable);
+    INFO(usable.features.reason);
+    REQUIRE(usable.features.usable);
+    // held on the truth's handle: the nearest of its parts' surfaces, within a handle's half thickness, is not the head
+    const Vector3d grasp = usable.features.grasp_point.value;
+    double nearest = std::numeric_limits<double>::infinity();
+    int nearest_part = -1;
+    for (std::size_t k = 0; k < g.shape.object.parts.size(); ++k) {
+      const tooluse::Points3 surface = tooluse::sample_surface(g.shape.object.parts[k].mesh, 4000, 3);
+      const double d = (surface.colwise() - grasp).colwise().norm().minCoeff();
+      if (d < nearest) std::tie(nearest, nearest_part) = std::pair{d, static_cast<int>(k)};
+    }
+    CHECK(nearest_part != g.shape.truth.head_part);
+    CHECK(nearest < 0.015);
+  }
 }

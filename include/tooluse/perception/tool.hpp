@@ -259,8 +259,35 @@ inline double hung_blade_score(const ToolModel& model, const ToolPart& handle, c
   return flat * clamp01((handle_offset(model, handle, head) - 0.1) / 0.1);
 }
 
+/// Whether a hand can hold part `h` while part `a` acts. A hand closes round a part at least
+/// twice as long as it is wide (a spoon's or a ladle's bowl is 1.2 to 1.5 times), with no head
+/// behind it: a part whose middle lies behind its own, wider than it by a fifth and more than
+/// stray points or a cap (a quarter of its points), makes it a neck (the rest of a long handle
+/// may lie behind). The acting part is the tool's working end: a part whose middle lies beyond
+/// its own, wider by a fifth or with more points, makes it a neck or a strip of the head (a
+/// spoon's neck before its bowl, a scraper's edge before the handle); a blade's tip that
+/// segmentation cut off is narrower and smaller than the blade.
+inline bool holdable(const ToolModel& model, int h, int a) {
+  const ToolPart& handle = model.parts[static_cast<std::size_t>(h)];
+  if (handle.extent(0) < 2.0 * handle.extent(1)) return false;
+  if (h == a) return true;
+  const ToolPart& head = model.parts[static_cast<std::size_t>(a)];
+  Vector3 axis = model.axes.axes.col(0);
+  if (axis.dot(head.box_centre - handle.box_centre) < 0) axis = -axis;
+  const double at_handle = axis.dot(handle.box_centre), at_head = axis.dot(head.box_centre);
+  for (std::size_t k = 0; k < model.parts.size(); ++k) {
+    if (static_cast<int>(k) == h || static_cast<int>(k) == a) continue;
+    const ToolPart& other = model.parts[k];
+    const double at = axis.dot(other.box_centre);
+    if (at < at_handle && 4 * other.points.size() > handle.points.size() && other.extent(1) > 1.2 * handle.extent(1)) return false;
+    if (at > at_head && (other.extent(1) > 1.2 * head.extent(1) || other.points.size() > head.points.size())) return false;
+  }
+  return true;
+}
+
 /// The handle and the acting part: the pair that makes the best handle and the best tool for the
-/// task; a handle is held at the far end from the head (of a handle and its neck, the handle).
+/// task among those a hand can hold (`holdable`; all pairs when none is); a handle is held at the
+/// far end from the head (of a handle and its neck, the handle).
 inline PartChoice choose_parts(const ToolModel& model, Task task) {
   const int parts = static_cast<int>(model.parts.size());
   // A blade or a scraping face is about as wide as its handle or wider (a spoon's or a ladle's
@@ -287,11 +314,15 @@ inline PartChoice choose_parts(const ToolModel& model, Task task) {
     const double handle_thickness = model.parts[static_cast<std::size_t>(h)].extent(2), head_thickness = model.parts[static_cast<std::size_t>(a)].extent(2);
     return 0.5 * clamp01((handle_thickness - head_thickness) / (2 * model.voxel_size));
   };
+  bool any_holdable = false;
+  for (int h = 0; h < parts; ++h)
+    for (int a = 0; a < parts; ++a) any_holdable = any_holdable || ((a != h || parts == 1) && holdable(model, h, a));
   PartChoice choice;
   double best = -1e300;
   for (int h = 0; h < parts; ++h)
     for (int a = 0; a < parts; ++a) {
       if (a == h && parts > 1) continue;
+      if (any_holdable && !holdable(model, h, a)) continue;
       const double apart = parts > 1 ? (model.parts[static_cast<std::size_t>(h)].box_centre - model.parts[static_cast<std::size_t>(a)].box_centre).norm() /
                                            model.diagonal
                                      : 0.0;
