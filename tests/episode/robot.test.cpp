@@ -24,6 +24,10 @@ TEST_CASE("the bundled PR2's setup reads its frames from the URDF", "[episode][r
   const Eigen::Vector3d plate = m.joint("head_plate_frame_joint").parent_T_joint.translation();
   const Eigen::Vector3d lift(0, 0, pr2.config.camera_joints.at("torso_lift_joint"));
   CHECK((pr2.world_p_camera - (base + torso + lift + pan + tilt + plate + pr2.config.camera_offset)).norm() < 1e-12);
+  // raised: the torso at its URDF upper limit
+  const Eigen::Vector3d top(0, 0, m.joint("torso_lift_joint").limits.upper);
+  CHECK(top.z() > lift.z());
+  CHECK((pr2.world_p_camera_raised - (base + torso + top + pan + tilt + plate + pr2.config.camera_offset)).norm() < 1e-12);
   CHECK(pr2.arm_links.back() == "r_gripper_tool_frame");
 }
 

@@ -1,7 +1,10 @@
 // Episodes in scenes unlike the default one: a long-handled pan turned with its handle towards
-// the arm, a wide bowl beyond the arm's reach, a bucket filled deeper than its live grains reach.
+// the arm, a wide bowl beyond the arm's reach, a bucket filled deeper than its live grains reach, a
+// jar whose contents are seen only from higher up.
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
+#include <string>
 #include <numbers>
 
 #include "tooluse/episode/episode.hpp"
@@ -61,4 +64,18 @@ TEST_CASE("a bucket filled beyond the live grains' count rests them on a bed, as
   const auto bottom = episode::run_episode(Task::scoop, episode::kitchen_tool_object("gen:ladle:0"), episode::kitchen_container_object(name), o);
   CHECK(bottom.grains_poured == 100);
   CHECK(bottom.grains_bed == 0);
+}
+
+TEST_CASE("contents the head cannot see down a jar's neck are looked for again from the torso raised", "[skills][sim][corpus]") {
+  // gen:jar:1 placed and turned as on seed 1 of a sweep that turns containers any way: from the
+  // usual height the camera sees neither the bottom nor the grains within the mouth
+  episode::EpisodeOptions o;
+  o.seed = 1;
+  o.container_yaw_spread = 3.1416;  // as `--set episode.container_yaw_spread=3.1416` gives it
+  const auto r = episode::run_episode(Task::scoop, episode::kitchen_tool_object("gen:spoon:2"), episode::kitchen_container_object("gen:jar:1"), o);
+  INFO(r.reason);
+  CHECK(std::any_of(r.warnings.begin(), r.warnings.end(), [](const std::string& w) { return w.find("head raised") != std::string::npos; }));
+  CHECK(r.reason.find("too shallow") == std::string::npos);
+  CHECK(r.goals.size() == 4);  // above, insert, scoop, lift: planned from the contents seen
+  CHECK(r.phases.size() == 4);
 }

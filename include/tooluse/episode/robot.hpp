@@ -49,6 +49,9 @@ struct RobotSetup {
   Eigen::Isometry3d world_T_root = Eigen::Isometry3d::Identity();  ///< footprint → chain root
   Vector3d world_p_shoulder = Vector3d::Zero();  ///< the shoulder link's origin, joints at 0
   Vector3d world_p_camera = Vector3d::Zero();    ///< the camera's eye at `camera_joints`
+  /// The eye as high as `camera_joints` take it: each at its URDF upper limit (a joint without
+  /// limits keeps its value). A second look from here sees down a narrow mouth.
+  Vector3d world_p_camera_raised = Vector3d::Zero();
 
   int dof() const { return chain.dof(); }
   const std::string& hand() const { return config.hand_link; }
@@ -102,6 +105,10 @@ inline RobotSetup make_robot_setup(kinematics::RobotModel model, RobotConfig con
   s.world_T_root = kinematics::Chain::build(m, config.footprint_link, config.root_link).last_T_tip();
   s.world_p_shoulder = detail::origin_at(m, config.footprint_link, config.shoulder_link, {});
   s.world_p_camera = detail::origin_at(m, config.footprint_link, config.camera_link, config.camera_joints, config.camera_offset);
+  std::map<std::string, double> raised = config.camera_joints;
+  for (auto& [joint, value] : raised)
+    if (const auto& limits = m.joint(joint).limits; limits.has_position_limits()) value = limits.upper;
+  s.world_p_camera_raised = detail::origin_at(m, config.footprint_link, config.camera_link, raised, config.camera_offset);
   s.model = std::move(shared);
   s.config = std::move(config);
   return s;

@@ -116,6 +116,16 @@ struct Scoop {
     const TriangleMesh seen = merged(c.mesh, spheres_mesh(spheres, stage.options.grains.radius));
     material.contents_depth =
         perception::contents_depth(c.model, scan_mesh(seen, stage.head_views, stage.options.scan.camera, stage.options.seed + 2).points);
+    // Neither the bottom nor the contents seen through the mouth: the head looks again from as
+    // high as the torso goes, down a narrow neck (gen:jar:1 on seed 1: nothing within the mouth
+    // from the usual height, for every tool).
+    if (!material.contents_depth && c.model.depth_is_lower_bound && !stage.raised_head_views.empty()) {
+      material.contents_depth = perception::contents_depth(
+          c.model, scan_mesh(seen, stage.raised_head_views, stage.options.scan.camera, stage.options.seed + 3).points);
+      if (material.contents_depth)
+        stage.result.warnings.push_back("the contents were seen only from the head raised as high as it goes, " +
+                                        metres(stage.robot.world_p_camera_raised.z() - stage.robot.world_p_camera.z()) + " higher");
+    }
   }
   template <int N>
   auto skill(const Stage& stage, const Material& material, const Parameters& p) const {

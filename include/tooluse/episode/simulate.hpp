@@ -292,6 +292,7 @@ void simulate_here(T& task, const RobotSetup& robot, const EpisodeObject& tool_o
   stage.container_yaw = placement.yaw;
   stage.root_T_world = robot.world_T_root.inverse();
   stage.head_views = options.scan.head(robot.world_p_camera, stage.place);
+  stage.raised_head_views = options.scan.head(robot.world_p_camera_raised, stage.place);
 
   // -- the tool, seen on its own from around -------------------------------------------------------
   if (tool_object.mesh.faces.cols() == 0 && !tool_object.cloud) throw Refusal("the tool has neither a mesh nor a cloud");

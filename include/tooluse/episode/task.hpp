@@ -70,6 +70,7 @@ struct Stage {
   Vector3d place = Vector3d::Zero();      ///< world: where the container (or material) stands on the table
   double container_yaw = 0;               ///< rad the container stands turned about the vertical from its mesh's frame
   std::vector<Eigen::Isometry3d> head_views;  ///< the head camera's poses, world frame
+  std::vector<Eigen::Isometry3d> raised_head_views;  ///< the same from RobotSetup::world_p_camera_raised
   Eigen::Isometry3d root_T_world = Eigen::Isometry3d::Identity();  ///< world → the chain's root (goals are in the root frame)
   perception::ToolPerception tool;        ///< tool frame
   skills::ToolInHand held;                ///< how the hand holds it
