@@ -119,12 +119,12 @@ struct Scoop {
     // Neither the bottom nor the contents seen through the mouth: the head looks again from as
     // high as the torso goes, down a narrow neck (gen:jar:1 on seed 1: nothing within the mouth
     // from the usual height, for every tool).
-    if (!material.contents_depth && c.model.depth_is_lower_bound && !stage.raised_head_views.empty()) {
+    const double raise = stage.robot.world_p_camera_raised.z() - stage.robot.world_p_camera.z();
+    if (!material.contents_depth && c.model.depth_is_lower_bound && raise > 0) {
       material.contents_depth = perception::contents_depth(
           c.model, scan_mesh(seen, stage.raised_head_views, stage.options.scan.camera, stage.options.seed + 3).points);
       if (material.contents_depth)
-        stage.result.warnings.push_back("the contents were seen only from the head raised as high as it goes, " +
-                                        metres(stage.robot.world_p_camera_raised.z() - stage.robot.world_p_camera.z()) + " higher");
+        stage.result.warnings.push_back("the contents were seen only from the head raised as high as it goes, " + metres(raise) + " higher");
     }
   }
   template <int N>

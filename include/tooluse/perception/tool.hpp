@@ -314,15 +314,17 @@ inline PartChoice choose_parts(const ToolModel& model, Task task) {
     const double handle_thickness = model.parts[static_cast<std::size_t>(h)].extent(2), head_thickness = model.parts[static_cast<std::size_t>(a)].extent(2);
     return 0.5 * clamp01((handle_thickness - head_thickness) / (2 * model.voxel_size));
   };
+  std::vector<char> can_hold(static_cast<std::size_t>(parts * parts), 0);
   bool any_holdable = false;
   for (int h = 0; h < parts; ++h)
-    for (int a = 0; a < parts; ++a) any_holdable = any_holdable || ((a != h || parts == 1) && holdable(model, h, a));
+    for (int a = 0; a < parts; ++a)
+      if (a != h || parts == 1) any_holdable |= (can_hold[static_cast<std::size_t>(h * parts + a)] = holdable(model, h, a)) != 0;
   PartChoice choice;
   double best = -1e300;
   for (int h = 0; h < parts; ++h)
     for (int a = 0; a < parts; ++a) {
       if (a == h && parts > 1) continue;
-      if (any_holdable && !holdable(model, h, a)) continue;
+      if (any_holdable && !can_hold[static_cast<std::size_t>(h * parts + a)]) continue;
       const double apart = parts > 1 ? (model.parts[static_cast<std::size_t>(h)].box_centre - model.parts[static_cast<std::size_t>(a)].box_centre).norm() /
                                            model.diagonal
                                      : 0.0;
