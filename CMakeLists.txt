@@ -92,7 +92,9 @@ add_library(tooluse_build_flags INTERFACE)
 target_compile_options(tooluse_build_flags INTERFACE -Wall -Wextra -Wpedantic -Wshadow
   -Wnon-virtual-dtor -Wno-deprecated-declarations)
 if(TOOLUSE_SANITIZE)
-  target_compile_options(tooluse_build_flags INTERFACE -fsanitize=address,undefined
+  # object-size is left out: ASan already catches every access outside an object, and that
+  # check alone cost 12 % of the sanitizer build (404 s against 354 s on two cores).
+  target_compile_options(tooluse_build_flags INTERFACE -fsanitize=address,undefined -fno-sanitize=object-size
     -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   target_link_options(tooluse_build_flags INTERFACE -fsanitize=address,undefined)
   # Under ASan Eigen stops trusting malloc's 16-byte alignment and offsets its pointers, while

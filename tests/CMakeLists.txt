@@ -35,9 +35,10 @@ function(tooluse_add_test)
     message(STATUS "tooluse: ${ARG_NAME} not registered: no assets at ${TOOLUSE_ASSETS_DIR}")
     return()
   endif()
-  # The sanitizer stage leaves out the asset tests (the same parsers and pipelines on real files)
-  # and the recovery statistics (the fitter's code, on more shapes): CI's time is bounded.
-  if(TOOLUSE_SANITIZE AND (ARG_ASSETS OR ARG_NAME STREQUAL "test_superquadric_recovery"))
+  # The sanitizer stage leaves out the asset tests (the same parsers and pipelines on real files),
+  # the recovery statistics (the fitter's code, on more shapes), both because CI's time is bounded,
+  # and the allocation count, whose own global operator new takes the place of ASan's.
+  if(TOOLUSE_SANITIZE AND (ARG_ASSETS OR ARG_NAME MATCHES "^test_(superquadric_recovery|control_no_allocation)$"))
     return()
   endif()
   add_executable(${ARG_NAME} ${ARG_SOURCES})
