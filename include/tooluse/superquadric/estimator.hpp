@@ -158,29 +158,37 @@ class Estimator {
     // log(exp(a) + exp(b)) = max + log(1 + t), t = exp(-|a - b|); the posterior exp(a - total) is
     // 1/(1 + t) or t/(1 + t) from the same t.
     t_ = (-(log_in_ - log_out_).abs()).exp();
-    log_total_ = log_in_.max(log_out_) + (1.0 + t_).log();
     weights_ = (log_in_ >= log_out_).select(Eigen::ArrayXd::Ones(t_.size()), t_).matrix();
-    weights_.array() /= 1.0 + t_;
-    return -log_total_.sum();
+    t_ += 1.0;
+    weights_.array() /= t_;
+    // The sum of log(1 + t) as the logarithms of products of 64 factors, each in [1, 2], so that
+    // no product overflows: one logarithm per 64 points rather than one per point.
+    double log_sum = log_in_.max(log_out_).sum();
+    const Eigen::Index n = t_.size();
+    for (Eigen::Index first = 0; first < n; first += 64) log_sum += std::log(t_.segment(first, std::min<Eigen::Index>(64, n - first)).prod());
+    return -log_sum;
   }
 
   // One damped Gauss-Newton step with bounds by projection; returns false once it stalls.
   bool levenberg_marquardt_step(const Eigen::Ref<const Points3>& points, State& state, double& lambda) {
     const Eigen::Index n = points.cols();
-    // Rows of the full Jacobian, one column per point: shape, translation, rotation.
+    // The full Jacobian, one row per point (columns: shape, translation, rotation), so that each
+    // entry of the normal equations is one contiguous dot product over the points.
     // shape_p = R^T (p - t): d/dt = -R^T; a right perturbation R Exp(d) gives d shape_p = shape_p x d.
-    full_.resize(N, n);
-    full_.template topRows<K>() = jacobians_.J_r_shape;
-    full_.template middleRows<3>(K).noalias() = -(state.world_R_shape * jacobians_.J_r_p);
+    rows_.resize(n, N);
+    rows_.template leftCols<K>() = jacobians_.J_r_shape.transpose();
+    rows_.template middleCols<3>(K).noalias() = -(jacobians_.J_r_p.transpose() * state.world_R_shape.transpose());
     const auto& Jp = jacobians_.J_r_p;
     const auto& X = shape_points_;
-    full_.row(K + 3) = Jp.row(1).cwiseProduct(X.row(2)) - Jp.row(2).cwiseProduct(X.row(1));
-    full_.row(K + 4) = Jp.row(2).cwiseProduct(X.row(0)) - Jp.row(0).cwiseProduct(X.row(2));
-    full_.row(K + 5) = Jp.row(0).cwiseProduct(X.row(1)) - Jp.row(1).cwiseProduct(X.row(0));
-    weighted_.resize(N, n);
-    weighted_ = full_ * weights_.asDiagonal();
-    const Eigen::Matrix<double, N, N> jtj = weighted_ * full_.transpose();
-    const Eigen::Matrix<double, N, 1> jtr = weighted_ * residuals_;
+    rows_.col(K + 3) = (Jp.row(1).cwiseProduct(X.row(2)) - Jp.row(2).cwiseProduct(X.row(1))).transpose();
+    rows_.col(K + 4) = (Jp.row(2).cwiseProduct(X.row(0)) - Jp.row(0).cwiseProduct(X.row(2))).transpose();
+    rows_.col(K + 5) = (Jp.row(0).cwiseProduct(X.row(1)) - Jp.row(1).cwiseProduct(X.row(0))).transpose();
+    weighted_rows_.resize(n, N);
+    weighted_rows_ = weights_.asDiagonal() * rows_;
+    Eigen::Matrix<double, N, N> jtj;
+    for (int a = 0; a < N; ++a)  // symmetric: the lower triangle, mirrored
+      for (int b = 0; b <= a; ++b) jtj(a, b) = jtj(b, a) = weighted_rows_.col(a).dot(rows_.col(b));
+    const Eigen::Matrix<double, N, 1> jtr = weighted_rows_.transpose() * residuals_;
     const double cost = weights_.dot(residuals_.cwiseProduct(residuals_));
     const Eigen::Matrix<double, N, 1> diagonal = jtj.diagonal().cwiseMax(1e-12);
     for (int attempt = 0; attempt < 8; ++attempt) {
@@ -223,9 +231,9 @@ class Estimator {
   ShapeVector lower_, upper_, bound_;  // bound_: upper_ tightened by the inliers' extent
   BatchJacobians<K> jacobians_, trial_jacobians_;
   Points3 shape_points_, trial_points_;
-  Eigen::Matrix<double, N, Eigen::Dynamic> full_, weighted_;
+  Eigen::Matrix<double, Eigen::Dynamic, N> rows_, weighted_rows_;
   Eigen::VectorXd residuals_, trial_, weights_;
-  Eigen::ArrayXd log_in_, log_out_, log_total_, t_;
+  Eigen::ArrayXd log_in_, log_out_, t_;
 };
 
 }  // namespace tooluse::superquadric
