@@ -60,7 +60,7 @@ tooluse_add_test(NAME test_core SOURCES core/math.test.cpp core/random.test.cpp 
                  geometry/frames.test.cpp
                  geometry/mesh.test.cpp geometry/pool.test.cpp LINK tooluse::core Ceres::ceres)
 tooluse_add_test(NAME test_superquadric_shapes SOURCES superquadric/shapes.test.cpp superquadric/sampling.test.cpp
-                 superquadric/residuals.test.cpp LINK tooluse::fit)
+                 superquadric/residuals.test.cpp superquadric/estimator.test.cpp LINK tooluse::fit)
 tooluse_add_test(NAME test_superquadric_fit SOURCES superquadric/fit.test.cpp LINK ${TOOLUSE_PIPELINE_LIB})
 tooluse_add_test(NAME test_superquadric_recovery SOURCES superquadric/recovery.test.cpp LINK ${TOOLUSE_PIPELINE_LIB})
 tooluse_add_test(NAME test_io SOURCES io/picture.test.cpp io/fit_json.test.cpp LINK tooluse::io tooluse::fit)
