@@ -165,7 +165,8 @@ class Estimator {
     // no product overflows: one logarithm per 64 points rather than one per point.
     double log_sum = log_in_.max(log_out_).sum();
     const Eigen::Index n = t_.size();
-    for (Eigen::Index first = 0; first < n; first += 64) log_sum += std::log(t_.segment(first, std::min<Eigen::Index>(64, n - first)).prod());
+    for (Eigen::Index first = 0; first < n; first += 64)
+      log_sum += std::log(t_.segment(first, std::min<Eigen::Index>(64, n - first)).prod());
     return -log_sum;
   }
 
