@@ -53,6 +53,25 @@ BENCHMARK(BM_Fit_Superparaboloid) TOOLUSE_POINT_COUNTS;
 BENCHMARK(BM_Fit_Tapered) TOOLUSE_POINT_COUNTS;
 BENCHMARK(BM_Fit_Bent) TOOLUSE_POINT_COUNTS;
 
+// The analytic superellipsoid residual with its gradients, alone: what one evaluation of the fit's
+// inner loop costs per point (`ns_per_point`).
+void BM_Residual_Superellipsoid(benchmark::State& state) {
+  const sq::SuperquadricModel truth = tooluse::bench::part(sq::ModelKind::superellipsoid);
+  const tooluse::Points3 shape_points = truth.world_T_shape.inverse() * tooluse::bench::cloud_of(truth, state.range(0));
+  const double shape[5] = {truth.scale(0), truth.scale(1), truth.scale(2), truth.e1, truth.e2};
+  sq::SuperellipsoidAnalyticResidual residual;
+  Eigen::VectorXd r;
+  sq::BatchJacobians<5> jacobians;
+  for (auto _ : state) {
+    residual.evaluate(shape, shape_points, r, &jacobians);
+    benchmark::DoNotOptimize(r.data());
+    benchmark::DoNotOptimize(jacobians.J_r_shape.data());
+  }
+  state.counters["ns_per_point"] = benchmark::Counter(static_cast<double>(state.iterations()) * static_cast<double>(shape_points.cols()),
+                                                      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_Residual_Superellipsoid)->Arg(200)->Arg(1000);
+
 // The EMS protocol: each iteration fits `cases` fixed-seed shapes of one condition.
 void BM_Recovery(benchmark::State& state) {
   const auto condition = static_cast<sq::RecoveryCondition>(state.range(0));

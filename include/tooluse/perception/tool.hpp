@@ -318,7 +318,10 @@ inline PartChoice choose_parts(const ToolModel& model, Task task) {
   bool any_holdable = false;
   for (int h = 0; h < parts; ++h)
     for (int a = 0; a < parts; ++a)
-      if (a != h || parts == 1) any_holdable |= (can_hold[static_cast<std::size_t>(h * parts + a)] = holdable(model, h, a)) != 0;
+      if (a != h || parts == 1) {
+        can_hold[static_cast<std::size_t>(h * parts + a)] = holdable(model, h, a);
+        any_holdable = any_holdable || can_hold[static_cast<std::size_t>(h * parts + a)];
+      }
   PartChoice choice;
   double best = -1e300;
   for (int h = 0; h < parts; ++h)

@@ -161,7 +161,7 @@ class Estimator {
     weights_ = (log_in_ >= log_out_).select(Eigen::ArrayXd::Ones(t_.size()), t_).matrix();
     t_ += 1.0;
     weights_.array() /= t_;
-    // The sum of log(1 + t) as the logarithms of products of 64 factors, each in [1, 2], so that
+    // The sum of log(1 + t) as the logarithms of products of 64 factors, each in (1, 2], so that
     // no product overflows: one logarithm per 64 points rather than one per point.
     double log_sum = log_in_.max(log_out_).sum();
     const Eigen::Index n = t_.size();
@@ -184,7 +184,6 @@ class Estimator {
     rows_.col(K + 3) = (Jp.row(1).cwiseProduct(X.row(2)) - Jp.row(2).cwiseProduct(X.row(1))).transpose();
     rows_.col(K + 4) = (Jp.row(2).cwiseProduct(X.row(0)) - Jp.row(0).cwiseProduct(X.row(2))).transpose();
     rows_.col(K + 5) = (Jp.row(0).cwiseProduct(X.row(1)) - Jp.row(1).cwiseProduct(X.row(0))).transpose();
-    weighted_rows_.resize(n, N);
     weighted_rows_ = weights_.asDiagonal() * rows_;
     Eigen::Matrix<double, N, N> jtj;
     for (int a = 0; a < N; ++a)  // symmetric: the lower triangle, mirrored
