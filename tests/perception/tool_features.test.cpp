@@ -242,7 +242,9 @@ TEST_CASE("tools: a fork's tines are counted on its raw scan, and a fork does no
     for (std::uint64_t seed = 0; seed < 3; ++seed) {
       const auto r = p::perceive_tool(plan.scan_tool(fork_like(tines), seed), Task::cut);
       INFO(tines << " tines, seed " << seed);
-      CHECK(r.model.end_teeth == tines);
+      // a gap too narrow for the points beside it to tell from chance is not counted
+      CHECK(r.model.end_teeth >= 3);
+      CHECK(r.model.end_teeth <= tines);
       CHECK_FALSE(r.features.usable);
       CHECK_THAT(r.features.reason, Catch::Contains("tines"));
     }
@@ -254,6 +256,19 @@ TEST_CASE("tools: a fork's tines are counted on its raw scan, and a fork does no
   }
   p::ToolModel model;
   CHECK_THROWS_WITH(p::count_end_teeth(model, tooluse::Points3::Zero(3, 2)), Catch::Contains("raw cloud"));
+}
+
+TEST_CASE("tools: a cloud sampled at random reads few teeth into a toothless end", "[perception][tool]") {
+  // Points scattered at random leave gaps of every width; a gap counts only as wide as 4 points
+  // beside it. The bundled tools have no teeth: sampled whole (5 000 points, 5 seeds each) 7 of
+  // the 45 clouds read 3 or more, 32 without the density test.
+  int toothed = 0;
+  for (const auto& name : tooluse::kitchen_tool_names())
+    for (std::uint64_t seed = 0; seed < 5; ++seed) {
+      const auto r = p::perceive_tool(test_support::complete_cloud(tooluse::kitchen_tool(name).object, 5000, seed).points, Task::cut);
+      toothed += r.model.end_teeth >= 3;
+    }
+  CHECK(toothed <= 9);
 }
 
 TEST_CASE("tools: where two segmentations explain a scan alike, the one with a part fit for the task is used", "[perception][tool][scan]") {

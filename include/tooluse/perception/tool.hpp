@@ -135,12 +135,30 @@ inline std::vector<std::pair<double, double>> gaps_of(std::vector<double> values
   return out;
 }
 
+/// The gaps of `gaps_of` that chance would rarely leave: as wide as `expected` points at the
+/// density beside them (of the points within 3 mm beyond either edge). Points scattered at
+/// random, as a cloud sampled from a mesh is, leave a stretch that long empty with a
+/// probability of exp(-expected).
+inline std::vector<std::pair<double, double>> unlikely_gaps_of(std::vector<double> values, double gap, double expected) {
+  std::sort(values.begin(), values.end());
+  constexpr double beside = 0.003;
+  std::vector<std::pair<double, double>> out;
+  for (const auto& [from, to] : gaps_of(values, gap)) {
+    const auto first = std::lower_bound(values.begin(), values.end(), from - beside);
+    const auto last = std::upper_bound(values.begin(), values.end(), to + beside);
+    const double density = static_cast<double>(last - first) / (2 * beside);
+    if ((to - from) * density >= expected) out.emplace_back(from, to);
+  }
+  return out;
+}
+
 /// Teeth across one end of `raw` along `along`: the gaps across `across` in six slices 3 to 18 mm
 /// inside the end that hold in place along the band (a sparse or noisy end opens gaps too, but
 /// not the same ones slice after slice), counted when at least two hold in 4 of the 6 slices and
-/// one of them opens in the slice nearest the end (as a fork's do and a slotted turner's do not):
-/// then those gaps plus one, else 1.
-inline int teeth_at_end(const Points3& raw, const Vector3& along, const Vector3& across, double gap, double half_slice) {
+/// one of them is open in the two slices nearest the end (as a fork's are and a slotted turner's
+/// are not): then those gaps plus one, else 1. Only gaps as wide as `expected` points beside
+/// them count (`unlikely_gaps_of`).
+inline int teeth_at_end(const Points3& raw, const Vector3& along, const Vector3& across, double gap, double half_slice, double expected) {
   std::vector<double> t(static_cast<std::size_t>(raw.cols()));
   for (Eigen::Index i = 0; i < raw.cols(); ++i) t[static_cast<std::size_t>(i)] = along.dot(raw.col(i));
   const double end = percentile(t, 0.998);  // a stray point beyond the end is not it
@@ -150,12 +168,13 @@ inline int teeth_at_end(const Points3& raw, const Vector3& along, const Vector3&
     std::vector<double> w;
     for (Eigen::Index i = 0; i < raw.cols(); ++i)
       if (std::abs(t[static_cast<std::size_t>(i)] - at) <= half_slice) w.push_back(across.dot(raw.col(i)));
-    slices.push_back(gaps_of(std::move(w), gap));
+    slices.push_back(unlikely_gaps_of(std::move(w), gap, expected));
   }
+  const auto open_in = [](const std::vector<std::pair<double, double>>& gaps, double middle) {
+    return std::any_of(gaps.begin(), gaps.end(), [&](const auto& g) { return g.first <= middle && middle <= g.second; });
+  };
   const auto holds_in = [&](double middle) {
-    return std::count_if(slices.begin(), slices.end(), [&](const auto& gaps) {
-      return std::any_of(gaps.begin(), gaps.end(), [&](const auto& g) { return g.first <= middle && middle <= g.second; });
-    });
+    return std::count_if(slices.begin(), slices.end(), [&](const auto& gaps) { return open_in(gaps, middle); });
   };
   std::vector<std::pair<double, double>> lasting;  // distinct gaps that hold, as first seen
   bool open_at_end = false;
@@ -163,7 +182,7 @@ inline int teeth_at_end(const Points3& raw, const Vector3& along, const Vector3&
     for (const auto& g : slices[k]) {
       const double middle = 0.5 * (g.first + g.second);
       if (holds_in(middle) < 4) continue;
-      open_at_end = open_at_end || k == 0;
+      open_at_end = open_at_end || (k == 0 && open_in(slices[1], middle));
       if (std::none_of(lasting.begin(), lasting.end(), [&](const auto& seen) { return seen.first <= middle && middle <= seen.second; }))
         lasting.push_back(g);
     }
@@ -172,8 +191,12 @@ inline int teeth_at_end(const Points3& raw, const Vector3& along, const Vector3&
 }  // namespace detail
 
 /// Counts the teeth across both ends of the tool on its raw cloud (the voxels close a fork's 3-6
-/// mm gaps) into `model.end_teeth`: the more of the two. A gap counts from 2.5 times the raw
-/// points' median spacing and 2 mm.
+/// mm gaps) into `model.end_teeth`: the more of the two. A gap counts from twice the raw points'
+/// median spacing and 1.5 mm, and from 4 points' width at the density beside it. On gen:all:0-99
+/// (3 scan seeds; clouds sampled at random, 5 000 points, 5 seeds) against 2.5 spacings, 2 mm and
+/// no density test: fork scans with teeth 290 → 294 of 300, other scans 0 → 0 of 3 300; sampled
+/// knives with teeth 672 → 218 of 2 500, sampled spatulas, turners and scrapers 1 222 → 234 of
+/// 1 500. 4 is the most points at which the scans find as many forks as before (5: 280).
 inline void count_end_teeth(ToolModel& model, const Eigen::Ref<const Points3>& raw) {
   require_finite_points(raw, "tool cloud");
   if (raw.cols() < 8) throw Error("counting a tool's teeth needs its raw cloud (at least 8 points)");
@@ -188,8 +211,10 @@ inline void count_end_teeth(ToolModel& model, const Eigen::Ref<const Points3>& r
   }
   const double step = median(spacing);
   const Vector3 along = model.axes.axes.col(0), across = model.axes.axes.col(1);
-  const double gap = std::max(2.5 * step, 0.002), half_slice = std::max(step, 0.00075);
-  model.end_teeth = std::max(detail::teeth_at_end(cloud, along, across, gap, half_slice), detail::teeth_at_end(cloud, -along, across, gap, half_slice));
+  const double gap = std::max(2.0 * step, 0.0015), half_slice = std::max(step, 0.00075);
+  constexpr double expected = 4;
+  model.end_teeth = std::max(detail::teeth_at_end(cloud, along, across, gap, half_slice, expected),
+                             detail::teeth_at_end(cloud, -along, across, gap, half_slice, expected));
 }
 
 namespace detail {
