@@ -261,7 +261,7 @@ TEST_CASE("tools: a fork's tines are counted on its raw scan, and a fork does no
 TEST_CASE("tools: a cloud sampled at random reads few teeth into a toothless end", "[perception][tool]") {
   // Points scattered at random leave gaps of every width; a gap counts only as wide as 4 points
   // beside it. The bundled tools have no teeth: sampled whole (5 000 points, 5 seeds each) 7 of
-  // the 45 clouds read 3 or more, 32 without the density test.
+  // the 45 clouds read 3 or more; 32 with the same gaps and no density test.
   int toothed = 0;
   for (const auto& name : tooluse::kitchen_tool_names())
     for (std::uint64_t seed = 0; seed < 5; ++seed) {
