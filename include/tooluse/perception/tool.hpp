@@ -126,24 +126,17 @@ inline ToolModel build_tool_model(const Points3& points, Labels labels, double v
 }
 
 namespace detail {
-/// The gaps of at least `gap` between the sorted `values`: (from, to) each.
-inline std::vector<std::pair<double, double>> gaps_of(std::vector<double> values, double gap) {
-  std::sort(values.begin(), values.end());
-  std::vector<std::pair<double, double>> out;
-  for (std::size_t k = 1; k < values.size(); ++k)
-    if (values[k] - values[k - 1] >= gap) out.emplace_back(values[k - 1], values[k]);
-  return out;
-}
-
-/// The gaps of `gaps_of` that chance would rarely leave: as wide as `expected` points at the
-/// density beside them (of the points within 3 mm beyond either edge). Points scattered at
-/// random, as a cloud sampled from a mesh is, leave a stretch that long empty with a
-/// probability of exp(-expected).
+/// The gaps of at least `gap` between the `values` ((from, to) each) that chance would
+/// rarely leave: as wide as `expected` points at the density beside them (of the points within
+/// 3 mm beyond either edge). Points scattered at random, as a cloud sampled from a mesh is, leave
+/// a stretch that long empty with a probability of exp(-expected).
 inline std::vector<std::pair<double, double>> unlikely_gaps_of(std::vector<double> values, double gap, double expected) {
   std::sort(values.begin(), values.end());
   constexpr double beside = 0.003;
   std::vector<std::pair<double, double>> out;
-  for (const auto& [from, to] : gaps_of(values, gap)) {
+  for (std::size_t k = 1; k < values.size(); ++k) {
+    const double from = values[k - 1], to = values[k];
+    if (to - from < gap) continue;
     const auto first = std::lower_bound(values.begin(), values.end(), from - beside);
     const auto last = std::upper_bound(values.begin(), values.end(), to + beside);
     const double density = static_cast<double>(last - first) / (2 * beside);
