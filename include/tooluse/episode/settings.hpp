@@ -109,7 +109,7 @@ inline const std::vector<EpisodeSetting>& episode_settings() {
 
     s.push_back(setting("scoop.above_height", "m", "above the aperture centre", [](EpisodeOptions& o) -> double& { return o.scoop.above_height; }, 0.0, 2.0));
     s.push_back(setting("scoop.insert_depth", "m", "below the rim at most (the measured bottom decides first)", [](EpisodeOptions& o) -> double& { return o.scoop.insert_depth; }, 0.0, 2.0));
-    s.push_back(setting("scoop.bottom_clearance", "m", "kept between the tip and the measured bottom", [](EpisodeOptions& o) -> double& { return o.scoop.bottom_clearance; }, 0.0, 1.0));
+    s.push_back(setting("scoop.bottom_clearance", "m", "kept between the level bowl's underside and the measured bottom", [](EpisodeOptions& o) -> double& { return o.scoop.bottom_clearance; }, 0.0, 1.0));
     s.push_back(setting("scoop.sweep", "m", "towards the far side while turning", [](EpisodeOptions& o) -> double& { return o.scoop.sweep; }, 0.0, 1.0));
     s.push_back(setting("scoop.lift_offset.far", "m", "the lift's goal from the rim centre, towards the far side", [](EpisodeOptions& o) -> double& { return o.scoop.lift.x(); }, -1.0, 1.0));
     s.push_back(setting("scoop.lift_offset.side", "m", "the lift's goal from the rim centre, sideways", [](EpisodeOptions& o) -> double& { return o.scoop.lift.y(); }, -1.0, 1.0));

@@ -56,7 +56,10 @@ struct ScrapeParameters {
 struct ScoopParameters {
   double above_height = 0.20;
   double insert_depth = 0.20;      ///< m below the rim at most; the measured bottom decides first
-  double bottom_clearance = 0.012; ///< m kept between the tip and the measured bottom
+  /// m kept between the bowl's underside, level, and the measured bottom: half the 8 mm grains'
+  /// radius, so that in a shallow container the bowl goes under the single layer on the bottom
+  /// rather than over it, and more than the pans' depth error (p95 2.8 mm, perception-dev)
+  double bottom_clearance = 0.004;
   double sweep = 0.05;             ///< m towards the far side while turning
   Vector3d lift{0.04, 0.0, 0.20};  ///< from the rim centre: along the far direction, sideways, up
   double insert_pitch = 55.0 * std::numbers::pi / 180;  ///< tip below horizontal going in
