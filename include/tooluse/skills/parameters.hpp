@@ -80,7 +80,10 @@ struct ScoopParameters {
   GoalTolerances tolerances{.position = 0.005};
   control::StopConditions above{.twist_threshold = 0.02, .activation_distance = 0.15, .on_contact = true, .timeout_seconds = 30.0};
   // the published 0.03 ends a unit-gain approach 3 cm short, above a shallow material
-  control::StopConditions insert{.twist_threshold = 0.005, .activation_distance = 0.20, .timeout_seconds = 20.0};
+  // the insertion aims near the bottom, which may stop it short, jostling among grains too much
+  // to stay still: held 3 s no closer, it ends there (gen:serving_spoon:0 in gen:bowl:1 timed out
+  // 1 cm short on every seed, and lifted 13-16 grains with it)
+  control::StopConditions insert{.twist_threshold = 0.005, .activation_distance = 0.20, .timeout_seconds = 20.0, .blocked_seconds = 3.0};
   // the turn ends where the material stops it, anywhere along the sweep: the published 1 cm
   // activation (and 3 cm after it) timed out the bundled spoon held 4-6 cm short by the grains
   // in the bowls, its bowl already under them; ending there, it lifts 6
