@@ -56,7 +56,7 @@ struct ScrapeParameters {
 struct ScoopParameters {
   double above_height = 0.20;
   double insert_depth = 0.20;      ///< m below the rim at most; the measured bottom decides first
-  /// m kept between the bowl's underside, level, and the measured bottom: half the 8 mm grains'
+  /// m kept between the bowl's underside, level, and the measured bottom: half the grains' 8 mm
   /// radius, so that in a shallow container the bowl goes under the single layer on the bottom
   /// rather than over it, and more than the pans' depth error (p95 2.8 mm, perception-dev)
   double bottom_clearance = 0.004;
