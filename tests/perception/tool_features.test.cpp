@@ -259,16 +259,16 @@ TEST_CASE("tools: a fork's tines are counted on its raw scan, and a fork does no
 }
 
 TEST_CASE("tools: a cloud sampled at random reads few teeth into a toothless end", "[perception][tool]") {
-  // Points scattered at random leave gaps of every width; a gap counts only as wide as 4 points
-  // beside it. The bundled tools have no teeth: sampled whole (5 000 points, 5 seeds each) 7 of
-  // the 45 clouds read 3 or more; 32 with the same gaps and no density test.
+  // Points scattered at random leave gaps of every width; a gap counts only as wide as 5 points
+  // beside it in a 3 mm slice. The bundled tools have no teeth: sampled whole (5 000 points, 5
+  // seeds each) 1 of the 45 clouds reads 3 or more; 7 with 1.5 mm slices and 4 points.
   int toothed = 0;
   for (const auto& name : tooluse::kitchen_tool_names())
     for (std::uint64_t seed = 0; seed < 5; ++seed) {
       const auto r = p::perceive_tool(test_support::complete_cloud(tooluse::kitchen_tool(name).object, 5000, seed).points, Task::cut);
       toothed += r.model.end_teeth >= 3;
     }
-  CHECK(toothed <= 9);
+  CHECK(toothed <= 3);
 }
 
 TEST_CASE("tools: where two segmentations explain a scan alike, the one with a part fit for the task is used", "[perception][tool][scan]") {

@@ -184,12 +184,14 @@ inline int teeth_at_end(const Points3& raw, const Vector3& along, const Vector3&
 }  // namespace detail
 
 /// Counts the teeth across both ends of the tool on its raw cloud (the voxels close a fork's 3-6
-/// mm gaps) into `model.end_teeth`: the more of the two. A gap counts from twice the raw points'
-/// median spacing and 1.5 mm, and from 4 points' width at the density beside it. On gen:all:0-99
-/// (3 scan seeds; clouds sampled at random, 5 000 points, 5 seeds) against 2.5 spacings, 2 mm and
-/// no density test: fork scans with teeth 290 → 294 of 300, other scans 0 → 0 of 3 300; sampled
-/// knives with teeth 672 → 218 of 2 500, sampled spatulas, turners and scrapers 1 222 → 234 of
-/// 1 500. 4 is the most points at which the scans find as many forks as before (5: 280).
+/// mm gaps) into `model.end_teeth`: the more of the two. Slices 3 mm thick (at least one point
+/// spacing each side) hold enough points of a sparse scan to tell a fork's gaps from chance. A gap
+/// counts from 1.5 times the raw points' median spacing and 1.2 mm, and from 5 points' width at the
+/// density beside it. Measured on gen:all:0-199 (3 scan seeds) and on clouds sampled at random
+/// (gen:all:0-99, 5 000 points, 5 seeds), against 1.5 mm slices, 2 spacings and 1.5 mm and 4
+/// points: fork scans with teeth 581 → 589 of 600, other scans 0 → 0 of 6 600; sampled forks
+/// 500 → 500 of 500, sampled knives with teeth 194 → 21 of 2 500, sampled spatulas, turners and
+/// scrapers 206 → 12 of 1 500.
 inline void count_end_teeth(ToolModel& model, const Eigen::Ref<const Points3>& raw) {
   require_finite_points(raw, "tool cloud");
   if (raw.cols() < 8) throw Error("counting a tool's teeth needs its raw cloud (at least 8 points)");
@@ -204,8 +206,8 @@ inline void count_end_teeth(ToolModel& model, const Eigen::Ref<const Points3>& r
   }
   const double step = median(spacing);
   const Vector3 along = model.axes.axes.col(0), across = model.axes.axes.col(1);
-  const double gap = std::max(2.0 * step, 0.0015), half_slice = std::max(step, 0.00075);
-  constexpr double expected = 4;
+  const double gap = std::max(1.5 * step, 0.0012), half_slice = std::max(step, 0.0015);
+  constexpr double expected = 5;
   model.end_teeth = std::max(detail::teeth_at_end(cloud, along, across, gap, half_slice, expected),
                              detail::teeth_at_end(cloud, -along, across, gap, half_slice, expected));
 }
@@ -313,7 +315,14 @@ inline PartChoice choose_parts(const ToolModel& model, Task task) {
   auto pair_task_score = [&](int h, int a) {
     const ToolPart& head = model.parts[static_cast<std::size_t>(a)];
     double s = head.task_score(task);
-    if (task == Task::cut && h != a) s = std::max(s, hung_blade_score(model, model.parts[static_cast<std::size_t>(h)], head));
+    if (task == Task::cut && h != a) {
+      const ToolPart& handle = model.parts[static_cast<std::size_t>(h)];
+      // A blade's length runs along its handle, a wide scraper's edge across it: over 0-33 of
+      // every generated kind (3 scan seeds) the chef's, paring, table and bread knives' heads lie
+      // within 0.88 (|cos|) of their handles' line, the median scraper's at 0.01.
+      const double along = clamp01((std::abs(head.axes.axes.col(0).dot(handle.axes.axes.col(0))) - 0.5) / 0.3);
+      s = std::max(s * along, hung_blade_score(model, handle, head));
+    }
     if (task != Task::scoop && h != a) {
       const ToolPart& handle = model.parts[static_cast<std::size_t>(h)];
       const double as_wide = clamp01((head.extent(1) / std::max(handle.extent(1), 1e-9) - 0.5) / 0.3);
