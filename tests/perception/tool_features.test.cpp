@@ -192,6 +192,29 @@ TEST_CASE("tools: the blade of a knife is found on its edge, pointing to the tip
   }
 }
 
+TEST_CASE("tools: the blade's full-depth edge ends where the edge starts to rise", "[perception][tool][scan]") {
+  // A 16 cm blade 4 cm deep from a 10 cm handle: its edge straight to the tip, or straight to 55 %
+  // of its length and then rising to the handle's line at the tip (a chef's knife's).
+  const tooluse::ScanPlan plan;
+  const double heel = 0.10, length = 0.16, edge = 0.035, spine = 0.005;
+  for (const double point : {0.0, 1.0}) {
+    const auto outline = tooluse::detail::blade_outline(heel, length, edge, spine, point);
+    const auto tool = tooluse::detail::knife("knife", heel, {heel, 0.02, 0.012}, outline, 0.002, {heel + length, 0, 0}, {heel + 0.5 * length, -edge, 0});
+    const double rise_from = heel + length * (1 - 0.45 * point), slope = edge / (0.45 * length);
+    for (std::uint64_t seed = 0; seed < 3; ++seed) {
+      const auto f = p::perceive_tool(plan.scan_tool(tool.object.mesh(), seed), Task::cut).features;
+      INFO("point " << point << ", seed " << seed << ": the full edge ends at x = " << f.full_edge_end.value.x());
+      REQUIRE(f.usable);
+      if (point == 0) {
+        CHECK(f.full_edge_end.value.x() > heel + length - 0.01);
+      } else {  // from 1 cm before the rise to where the edge has risen 1 cm
+        CHECK(f.full_edge_end.value.x() > rise_from - 0.01);
+        CHECK(f.full_edge_end.value.x() < rise_from + 0.01 / slope);
+      }
+    }
+  }
+}
+
 TEST_CASE("tools: bad clouds are refused or flagged with a reason", "[perception][tool][errors]") {
   using Catch::Contains;
   CHECK_THROWS_WITH(p::perceive_tool(tooluse::Points3(3, 0), Task::scrape), Contains("empty"));

@@ -143,7 +143,6 @@ inline const std::vector<EpisodeSetting>& episode_settings() {
     s.push_back(setting("cut.press", "m", "below the table top the cut aims at", [](EpisodeOptions& o) -> double& { return o.cut.press; }, 0.0, 0.2));
     s.push_back(setting("cut.pull_length", "m", "back along the blade", [](EpisodeOptions& o) -> double& { return o.cut.pull_length; }, 0.0, 2.0));
     s.push_back(setting("cut.overhang", "m", "the full-depth edge beyond the material's far end", [](EpisodeOptions& o) -> double& { return o.cut.overhang; }, -0.5, 0.5));
-    s.push_back(setting("cut.full_edge_fraction", "", "how far towards the tip the edge keeps its full depth", [](EpisodeOptions& o) -> double& { return o.cut.full_edge_fraction; }, 0.0, 1.0));
     s.push_back(setting("cut.handle_clearance", "m", "between the material's top and a pitched blade's back end", [](EpisodeOptions& o) -> double& { return o.cut.handle_clearance; }, 0.0, 0.5));
     detail::add_tolerance_settings(s, "cut", [](EpisodeOptions& o) -> skills::GoalTolerances& { return o.cut.tolerances; });
     detail::add_stop_settings(s, "cut.above", [](EpisodeOptions& o) -> control::StopConditions& { return o.cut.above; });

@@ -54,6 +54,7 @@ inline nlohmann::json to_json(const ToolModel& model, const ToolFeatures& f) {
     out["blade_point"] = to_json(f.blade_point);
     out["blade_direction"] = to_json(f.blade_direction);
     out["edge_down"] = to_json(f.edge_down);
+    out["full_edge_end"] = to_json(f.full_edge_end);
   }
   if (f.task == Task::scrape) out["face_normal"] = to_json(f.face_normal);
   if (f.task == Task::scoop) out["scoop_up"] = to_json(f.scoop_up);

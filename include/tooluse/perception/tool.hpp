@@ -465,6 +465,34 @@ inline Blade blade_of(const ToolModel& model, const ToolPart& head, const Vector
   return b;
 }
 
+/// On the edge's line through `blade.point`, the farthest point towards the tip up to which the
+/// edge of `points` (the head and what lies beyond it) stays within `band` of where it is at the
+/// blade point, read in steps of `2 band` along the blade (the edge: the points' extreme across
+/// in a step). A step without points (a hole in the scan) neither extends nor ends it.
+inline Vector3 full_edge_end(const ToolModel& model, const std::vector<int>& points, const Blade& blade, double band) {
+  const double t0 = blade.along.dot(blade.point), step = 2 * band;
+  struct Step {
+    double edge, farthest;  // the edge's extreme across in the step, the farthest point along
+  };
+  std::map<long, Step> steps;  // by index beyond the blade point
+  for (int i : points) {
+    const double t = blade.along.dot(model.points.col(i)) - t0;
+    if (t < 0) continue;
+    const double w = blade.across.dot(model.points.col(i));
+    const auto [it, fresh] = steps.try_emplace(static_cast<long>(std::floor(t / step)), Step{w, t});
+    if (!fresh) it->second = {std::max(it->second.edge, w), std::max(it->second.farthest, t)};
+  }
+  const auto at_point = steps.find(0);
+  if (at_point == steps.end()) return blade.point;
+  const double depth = at_point->second.edge;
+  double reach = 0;
+  for (const auto& [k, s] : steps) {
+    if (s.edge < depth - band) break;
+    reach = s.farthest;
+  }
+  return blade.point + reach * blade.along;
+}
+
 }  // namespace detail
 
 /// The features of a segmented tool for a task: which part is held and which acts, the grasp,
@@ -528,6 +556,7 @@ inline ToolFeatures tool_features(const ToolModel& model, Task task, const ToolF
   f.blade_point = {blade.point, blade_confidence, f.action_part};
   f.blade_direction = {blade.along, blade_confidence, f.action_part};
   f.edge_down = {blade.across, blade_confidence, f.action_part};
+  f.full_edge_end = {detail::full_edge_end(model, far_side.points, blade, band), blade_confidence, f.action_part};
 
   switch (task) {
     case Task::scoop: f.tool_T_task = {detail::frame_from(head.box_centre, head.cavity.up, axis), f.scoop_up.confidence, f.action_part}; break;

@@ -157,6 +157,9 @@ struct ToolFeatures {
   Feature<Vector3> major_axis;          ///< unit, from the handle towards the head
   Feature<Vector3> blade_point, blade_direction;  ///< cut only: the edge's middle, along it towards the tip
   Feature<Vector3> edge_down;           ///< cut only: from the spine towards the edge
+  /// cut only: on the edge's line, as far towards the tip as the edge keeps its depth at the blade
+  /// point (a chef's knife's edge curves up over its last half, a table knife's hardly at all)
+  Feature<Vector3> full_edge_end;
   Feature<Vector3> face_normal;         ///< scrape: the flat face's normal
   Feature<Vector3> scoop_up;            ///< scoop: the opening of the bowl
   /// The task frame in the cloud frame: z is the direction to point up in the world while doing the

@@ -98,9 +98,6 @@ struct CutParameters {
   double press = 0.01;        ///< m below the table top the cut aims at: the table stops the blade
   double pull_length = 0.30;  ///< m back along the blade
   double overhang = 0.01;     ///< m the full-depth edge reaches beyond the material's far end
-  /// How far towards the tip, as a fraction of the blade point's distance to it, the edge keeps
-  /// its full depth (a chef's knife's edge curves up over its last half).
-  double full_edge_fraction = 0.5;
   /// m kept between the material's top and the blade's back end when a shallow blade is pitched
   double handle_clearance = 0.015;
   GoalTolerances tolerances{.position = 0.005};
