@@ -15,7 +15,8 @@
 # gen-scrape-heldout (the same kinds at indices 100 and 101, which no change was judged on; SEEDS=3),
 # gen-cut-blades (generated cleavers and table knives; SEEDS=3), gen-cut-knives (generated chef's,
 # paring and bread knives; SEEDS=3), gen-scoop (generated ladles and
-# spoons with generated containers turned any way; SEEDS=3).
+# spoons with generated containers turned any way; SEEDS=3), gen-scoop-heldout (the same kinds at
+# index 100, bowls 100 and 101; SEEDS=3).
 # Perception checks (`tooluse eval-perception`, a table each): perception-dev (the generated
 # containers 0-33 of every kind), perception-heldout (100-199), tools-dev and tools-heldout (the
 # generated tools, the same ranges: segmentation, grasp, tip and fitness per task), three scan
@@ -36,6 +37,8 @@ gen_containers="gen:bowl:0-1,gen:pan:0-1,gen:pot:0,gen:mug:0,gen:cup:0,gen:bucke
 heldout_scrape_tools="gen:spatula:100-101,gen:turner:100,gen:scraper:100,gen:chef_knife:100,gen:serving_spoon:100"
 gen_scoop_tools="gen:ladle:0,gen:serving_spoon:0,gen:spoon:0"
 gen_scoop_containers="gen:bowl:0-1,gen:pot:0,gen:bucket:0,gen:pan:0,gen:mug:0,gen:jar:0,gen:dish:0"
+heldout_scoop_tools="gen:ladle:100,gen:serving_spoon:100,gen:spoon:100"
+heldout_scoop_containers="gen:bowl:100-101,gen:pot:100,gen:bucket:100,gen:pan:100,gen:mug:100,gen:jar:100,gen:dish:100"
 heldout_containers="gen:bowl:100-101,gen:pan:100-101,gen:pot:100,gen:mug:100,gen:cup:100,gen:bucket:100,gen:dish:100,gen:plate:100"
 
 sweep_arguments() {  # NAME → the trials arguments
@@ -49,6 +52,7 @@ sweep_arguments() {  # NAME → the trials arguments
     gen-scrape-varied) echo "--task scrape --tools $gen_scrape_tools --containers $gen_containers --set episode.container_yaw_spread=3.1416" ;;
     gen-scrape-heldout) echo "--task scrape --tools $heldout_scrape_tools --containers $heldout_containers --set episode.container_yaw_spread=3.1416" ;;
     gen-scoop) echo "--task scoop --tools $gen_scoop_tools --containers $gen_scoop_containers --set episode.container_yaw_spread=3.1416" ;;
+    gen-scoop-heldout) echo "--task scoop --tools $heldout_scoop_tools --containers $heldout_scoop_containers --set episode.container_yaw_spread=3.1416" ;;
     gen-cut-blades) echo "--task cut --tools gen:cleaver:0-3,gen:table_knife:0-3" ;;
     gen-cut-knives) echo "--task cut --tools gen:chef_knife:0-3,gen:paring_knife:0-3,gen:bread_knife:0-3" ;;
     gen-scrape-varied-knife) echo "--task scrape --tools gen:chef_knife:0 --containers $gen_containers --set episode.container_yaw_spread=3.1416" ;;
