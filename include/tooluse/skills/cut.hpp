@@ -5,10 +5,10 @@
 // Beyond the published skill: the blade comes down where its edge, at full depth, reaches beyond
 // the far end of the material (as far as perception saw the edge keep its depth towards the tip,
 // `ToolFeatures::full_edge_end`), so that the pull cuts the whole length, not only what lies
-// behind the blade's middle. A blade shallower than
-// the material is tall (a table knife through a block) would rest its handle on the material:
-// it cuts tip-down instead, pitched so that the blade's back end clears the material's top, and
-// the pull drags the tip along the table through the whole length.
+// behind the blade's middle. A blade shallower than the material is tall (a table knife through
+// a block) would rest its handle on the material: it cuts tip-down instead, pitched so that the
+// blade's back end clears the material's top, and the pull drags the tip along the table through
+// the whole length.
 #include "tooluse/skills/skill.hpp"
 
 namespace tooluse::skills {
