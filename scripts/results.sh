@@ -14,7 +14,8 @@
 # run it with SEEDS=3), gen-scrape-varied-knife (its chef's knife alone, the same way),
 # gen-scrape-heldout (the same kinds at indices 100 and 101, which no change was judged on; SEEDS=3),
 # gen-cut-blades (generated cleavers and table knives; SEEDS=3), gen-cut-knives (generated chef's,
-# paring and bread knives; SEEDS=3), gen-scoop (generated ladles and
+# paring and bread knives; SEEDS=3), gen-cut-heldout (all five knife kinds at 100-101; SEEDS=3),
+# gen-scoop (generated ladles and
 # spoons with generated containers turned any way; SEEDS=3), gen-scoop-heldout (the same kinds at
 # index 100, bowls 100 and 101; SEEDS=3).
 # Perception checks (`tooluse eval-perception`, a table each): perception-dev (the generated
@@ -55,6 +56,7 @@ sweep_arguments() {  # NAME → the trials arguments
     gen-scoop-heldout) echo "--task scoop --tools $heldout_scoop_tools --containers $heldout_scoop_containers --set episode.container_yaw_spread=3.1416" ;;
     gen-cut-blades) echo "--task cut --tools gen:cleaver:0-3,gen:table_knife:0-3" ;;
     gen-cut-knives) echo "--task cut --tools gen:chef_knife:0-3,gen:paring_knife:0-3,gen:bread_knife:0-3" ;;
+    gen-cut-heldout) echo "--task cut --tools gen:chef_knife:100-101,gen:paring_knife:100-101,gen:bread_knife:100-101,gen:cleaver:100-101,gen:table_knife:100-101" ;;
     gen-scrape-varied-knife) echo "--task scrape --tools gen:chef_knife:0 --containers $gen_containers --set episode.container_yaw_spread=3.1416" ;;
     *) echo "scripts/results.sh: no sweep '$1'" >&2; exit 2 ;;
   esac
