@@ -15,9 +15,8 @@
 # gen-scrape-heldout (the same kinds at indices 100 and 101, which no change was judged on; SEEDS=3),
 # gen-cut-blades (generated cleavers and table knives; SEEDS=3), gen-cut-knives (generated chef's,
 # paring and bread knives; SEEDS=3), gen-cut-heldout (all five knife kinds at 100-101; SEEDS=3),
-# gen-scoop (generated ladles and
-# spoons with generated containers turned any way; SEEDS=3), gen-scoop-heldout (the same kinds at
-# index 100, bowls 100 and 101; SEEDS=3).
+# gen-scoop (generated ladles and spoons with generated containers turned any way; SEEDS=3),
+# gen-scoop-heldout (the same kinds at index 100, bowls 100 and 101; SEEDS=3).
 # Perception checks (`tooluse eval-perception`, a table each): perception-dev (the generated
 # containers 0-33 of every kind), perception-heldout (100-199), tools-dev and tools-heldout (the
 # generated tools, the same ranges: segmentation, grasp, tip and fitness per task), three scan
