@@ -68,7 +68,10 @@ struct EpisodeOptions {
   ScrapeParameters scrape{};
   ScoopParameters scoop{};
   CutParameters cut{};
-  sim::GrainsOptions grains{.count = 160, .radius = 0.008};
+  /// Grains at rest away from the tool and the arm freeze (2 cm/s for 0.25 s) and wake when those
+  /// come within 3 cm or a body faster than 10 cm/s hits them: a scoop from a pot of 600 grains
+  /// costs a quarter of its wall time (docs/sim.md).
+  sim::GrainsOptions grains{.count = 160, .radius = 0.008, .rest_speed = 0.02, .wake_speed = 0.1};
   sim::PhysicsOptions physics{};
   /// Grains fill the container to this fraction of the height between its inner bottom and its
   /// spill level, so many as that takes (poured loose: 58 % of the volume), at most

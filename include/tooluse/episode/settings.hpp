@@ -86,6 +86,7 @@ inline const std::vector<EpisodeSetting>& episode_settings() {
     s.push_back(setting("physics.dt", "s", "per physics step (0: the step the task's material needs)", [](EpisodeOptions& o) -> double& { return o.physics.dt; }, 0.0, 0.01));
     s.push_back(setting("physics.solver_iterations", "count", "of Bullet's contact solver per step", [](EpisodeOptions& o) -> int& { return o.physics.solver_iterations; }, 1, 1000));
     s.push_back(setting("physics.contact_breaking_threshold", "m", "Bullet's: contacts kept this far apart, and every moving body's broadphase box grown by it", [](EpisodeOptions& o) -> double& { return o.physics.contact_breaking_threshold; }, 1e-4, 0.1));
+    s.push_back(setting("physics.broadphase_margin", "m", "Bullet's: how far a moving body's broadphase box is fattened; bodies pair while their fat boxes overlap", [](EpisodeOptions& o) -> double& { return o.physics.broadphase_margin; }, 1e-4, 0.5));
     s.push_back(setting("episode.container_triangle_budget", "count", "triangles of the container's collision mesh at most", [](EpisodeOptions& o) -> int& { return o.container_triangle_budget; }, 12, 1e7));
 
     s.push_back(setting("episode.container_x", "m", "where the container stands: from the table's centre, away from the robot", [](EpisodeOptions& o) -> double& { return o.container_offset.x(); }, -0.5, 0.5));
@@ -137,6 +138,7 @@ inline const std::vector<EpisodeSetting>& episode_settings() {
     s.push_back(setting("grains.rest_speed", "m/s", "grains slower than this, away from the tool, are frozen (0: never)", [](EpisodeOptions& o) -> double& { return o.grains.rest_speed; }, 0.0, 1.0));
     s.push_back(setting("grains.rest_seconds", "s", "how long a grain rests before it is frozen", [](EpisodeOptions& o) -> double& { return o.grains.rest_seconds; }, 0.002, 10.0));
     s.push_back(setting("grains.wake_margin", "m", "a frozen grain wakes when the tool or the arm comes this near", [](EpisodeOptions& o) -> double& { return o.grains.wake_margin; }, 0.0, 1.0));
+    s.push_back(setting("grains.wake_speed", "m/s", "a frozen grain wakes when a body faster than this touches it (0: grains.rest_speed)", [](EpisodeOptions& o) -> double& { return o.grains.wake_speed; }, 0.0, 10.0));
     s.push_back(setting("grains.min_held", "count", "grains above the rim after the lift for a success", [](EpisodeOptions& o) -> int& { return o.min_grains_held; }, 1, 100000));
 
     s.push_back(setting("cut.above_height", "m", "above the material", [](EpisodeOptions& o) -> double& { return o.cut.above_height; }, 0.0, 2.0));

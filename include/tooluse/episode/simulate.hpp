@@ -281,6 +281,7 @@ void simulate_here(T& task, const RobotSetup& robot, const EpisodeObject& tool_o
   else if constexpr (requires { task.physics_dt(); }) world_options.physics_dt = task.physics_dt();
   world_options.solver_iterations = options.physics.solver_iterations;
   world_options.contact_breaking_threshold = options.physics.contact_breaking_threshold;
+  world_options.broadphase_margin = options.physics.broadphase_margin;
   world_options.table_top_centre.x() -= options.base_advance;  // the robot stays at the origin
   sim::World world(world_options);
   Stage stage{.world = world, .robot = robot, .options = options, .result = result};

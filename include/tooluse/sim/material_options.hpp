@@ -28,7 +28,11 @@ struct ButterOptions {
 struct PhysicsOptions {
   double dt = 0;  ///< s per step; 0: the step the task's material needs (EpisodeTask's physics_dt)
   int solver_iterations = 10;
-  double contact_breaking_threshold = 0.02;  ///< m, Bullet's
+  /// m, Bullet's (its default 2 cm). With the broadphase margin, chosen on the bundled scenes
+  /// (docs/sim.md): 5 mm and 2 mm cut the cut's physics from 3.1 to 1.6 s and the scoop's by
+  /// 40 %, outcomes unchanged over the sweeps.
+  double contact_breaking_threshold = 0.005;
+  double broadphase_margin = 0.002;  ///< m, Bullet's gDbvtMargin (its default 5 cm)
 };
 
 struct GrainsOptions {
@@ -44,6 +48,10 @@ struct GrainsOptions {
   double rest_speed = 0.0;
   double rest_seconds = 0.25;
   double wake_margin = 0.03;
+  /// m/s: a frozen grain wakes when a body faster than this touches it (0: `rest_speed`). Above
+  /// `rest_speed`, a grain creeping down a pile comes to rest against frozen ones instead of
+  /// waking them, one after another, across the whole pile.
+  double wake_speed = 0.0;
 };
 
 struct BlockOptions {

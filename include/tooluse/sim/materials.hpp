@@ -87,12 +87,13 @@ class Grains {
   /// Grains that have rested for `rest_seconds` farther than `wake_margin` from every box in
   /// `movers` (world frame: the tool's, the arm's) are frozen: made static until woken, so that
   /// Bullet pairs them with nothing else static and solves no contact among them. A frozen grain
-  /// wakes when a mover's box comes within the margin, or when a body faster than `rest_speed`
+  /// wakes when a mover's box comes within the margin, or when a body faster than `wake_speed`
   /// touches it. Call before every physics step; does nothing when `rest_speed` is 0. Decisions
   /// follow from the simulation's state alone, so a run stays deterministic.
   void freeze_at_rest(World& world, const std::vector<Eigen::AlignedBox3d>& movers) {
     if (!(options_.rest_speed > 0)) return;
     const double reach = options_.wake_margin + options_.radius;
+    const double wake_speed = options_.wake_speed > 0 ? options_.wake_speed : options_.rest_speed;
     auto near_mover = [&](const Eigen::Vector3d& p) {
       for (const auto& box : movers)
         if (box.exteriorDistance(p) < reach) return true;
@@ -107,7 +108,7 @@ class Grains {
       const btCollisionObject* b = manifold->getBody1();
       for (const auto& [grain, other] : {std::pair{a, b}, std::pair{b, a}}) {
         const std::size_t i = index_of(grain);
-        if (i < bodies_.size() && frozen_[i] && !other->isStaticObject() && moving(other)) to_wake_.push_back(i);
+        if (i < bodies_.size() && frozen_[i] && !other->isStaticObject() && moving(other, wake_speed)) to_wake_.push_back(i);
       }
     }
     for (const std::size_t i : to_wake_)
@@ -118,7 +119,7 @@ class Grains {
         if (near) wake(world, i);
         continue;
       }
-      still_seconds_[i] = near || moving(bodies_[i]) ? 0.0 : still_seconds_[i] + world.dt();
+      still_seconds_[i] = near || moving(bodies_[i], options_.rest_speed) ? 0.0 : still_seconds_[i] + world.dt();
       if (still_seconds_[i] >= options_.rest_seconds) freeze(world, i);
     }
   }
@@ -148,11 +149,10 @@ class Grains {
     return k >= 0 && static_cast<std::size_t>(k) < bodies_.size() && bodies_[static_cast<std::size_t>(k)] == object ? static_cast<std::size_t>(k)
                                                                                                                     : bodies_.size();
   }
-  bool moving(const btCollisionObject* object) const {
+  bool moving(const btCollisionObject* object, double speed) const {
     const btRigidBody* body = btRigidBody::upcast(object);
     if (body == nullptr) return true;  // a robot link: it moves with the arm
-    return body->getLinearVelocity().length() > options_.rest_speed ||
-           body->getAngularVelocity().length() * options_.radius > options_.rest_speed;
+    return body->getLinearVelocity().length() > speed || body->getAngularVelocity().length() * options_.radius > speed;
   }
   // Out of the world and back in: Bullet sorts a body into static or dynamic when it is added.
   void freeze(World& world, std::size_t i) {

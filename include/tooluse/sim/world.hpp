@@ -3,6 +3,7 @@
 // bodies from primitives and meshes, breakable constraints, contact queries. Stepping is fixed
 // and single-threaded: the same calls in the same order give bit-identical states.
 #include <btBulletDynamicsCommon.h>
+#include <BulletCollision/BroadphaseCollision/btDbvtBroadphase.h>
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
@@ -78,6 +79,12 @@ struct WorldOptions {
   /// box is grown by it, so each 8 mm grain in a pile pairs with dozens of neighbours it does not
   /// touch. Bullet keeps it for the whole process: a World sets it when it is built.
   double contact_breaking_threshold = PhysicsOptions{}.contact_breaking_threshold;
+  /// How far the broadphase's tree fattens a moving body's box (Bullet's gDbvtMargin, 5 cm by
+  /// default), so that it need not update the tree each step. Two bodies pair while their fat
+  /// boxes overlap, and a pair, once made, stays until one of them leaves its fat box: every
+  /// 8 mm grain of a resting pile stays paired with the grains 10 cm around it. Process-wide,
+  /// like the threshold.
+  double broadphase_margin = PhysicsOptions{}.broadphase_margin;
 };
 
 /// Surface properties of a body.
@@ -94,7 +101,9 @@ class World {
     if (!options_.gravity.allFinite()) throw Error("gravity must be finite");
     if (!(options_.contact_breaking_threshold > 0) || options_.contact_breaking_threshold > 0.1)
       throw Error("the contact-breaking threshold must be in (0, 0.1] m");
+    if (!(options_.broadphase_margin > 0) || options_.broadphase_margin > 0.5) throw Error("the broadphase margin must be in (0, 0.5] m");
     gContactBreakingThreshold = options_.contact_breaking_threshold;
+    gDbvtMargin = options_.broadphase_margin;
     configuration_ = std::make_unique<btDefaultCollisionConfiguration>();
     dispatcher_ = std::make_unique<btCollisionDispatcher>(configuration_.get());
     broadphase_ = std::make_unique<btDbvtBroadphase>();
