@@ -67,10 +67,10 @@ TEST_CASE("a bucket filled beyond the live grains' count rests them on a bed, as
 }
 
 TEST_CASE("contents the head cannot see down a jar's neck are looked for again from the torso raised", "[skills][sim][corpus]") {
-  // gen:jar:1 placed and turned as on seed 1 of a sweep that turns containers any way: from the
+  // gen:jar:1 placed and turned as on seed 3 of a sweep that turns containers any way: from the
   // usual height the camera sees neither the bottom nor the grains within the mouth
   episode::EpisodeOptions o;
-  o.seed = 1;
+  o.seed = 3;
   o.container_yaw_spread = 3.1416;  // as `--set episode.container_yaw_spread=3.1416` gives it
   const auto r = episode::run_episode(Task::scoop, episode::kitchen_tool_object("gen:spoon:2"), episode::kitchen_container_object("gen:jar:1"), o);
   INFO(r.reason);

@@ -46,9 +46,9 @@ struct BowlWithGrains {
   tooluse::BowlDimensions bowl;
   Vector3d origin;
   sim::Grains grains;
-  BowlWithGrains(sim::World& world, int count, bool as_pieces, double rest_speed = 0.0)
+  BowlWithGrains(sim::World& world, int count, bool as_pieces, double rest_speed = 0.0, double wake_speed = 0.0)
       : origin(world.options().table_top_centre + Vector3d(0, 0, bowl.wall)),
-        grains(with_bowl(world, as_pieces), origin + Vector3d(0, 0, 0.01), bowl.bottom_radius, options(count, rest_speed)) {}
+        grains(with_bowl(world, as_pieces), origin + Vector3d(0, 0, 0.01), bowl.bottom_radius, options(count, rest_speed, wake_speed)) {}
   sim::World& with_bowl(sim::World& world, bool as_pieces) const {
     if (as_pieces)
       world.add_static_compound("bowl", tooluse::bowl_convex_pieces(bowl), at(origin));
@@ -56,11 +56,12 @@ struct BowlWithGrains {
       world.add_static_mesh("bowl", tooluse::make_bowl(bowl), at(origin));
     return world;
   }
-  static sim::GrainsOptions options(int count, double rest_speed) {
+  static sim::GrainsOptions options(int count, double rest_speed, double wake_speed) {
     sim::GrainsOptions g;
     g.count = count;
     g.radius = 0.008;
     g.rest_speed = rest_speed;
+    g.wake_speed = wake_speed;
     return g;
   }
 };
@@ -205,6 +206,54 @@ TEST_CASE("grains at rest away from a moving body freeze, and wake when it comes
   CHECK(a.end == b.end);  // freezing and waking follow from the state alone
 }
 
+TEST_CASE("a frozen grain wakes when a body faster than the wake speed hits it, not when one settles on it", "[sim][materials]") {
+  struct Outcome {
+    int frozen_before = 0, frozen_after_slow = 0, frozen_after_fast = 0;
+    double pebble_z = 0, pile_top = 0;
+  };
+  auto run = [](double wake_speed) {
+    sim::World world;
+    BowlWithGrains scene(world, 60, false, 0.02, wake_speed);
+    auto step = [&] {
+      scene.grains.freeze_at_rest(world, {});
+      world.step();
+    };
+    while (world.time() < 3.0) step();
+    Outcome o;
+    o.frozen_before = scene.grains.frozen_count();
+    const Vector3d* top = nullptr;
+    const std::vector<Vector3d> settled = scene.grains.positions();
+    for (const Vector3d& p : settled)
+      if (top == nullptr || p.z() > top->z()) top = &p;
+    o.pile_top = top->z();
+    // laid on the highest grain and driven across the pile's top at 5 cm/s for 0.4 s
+    btRigidBody* slow = world.add_sphere("pebble", 0.008, 0.001, at(*top + Vector3d(-0.01, 0, 0.0161)), {0.4});
+    slow->forceActivationState(DISABLE_DEACTIVATION);
+    for (int s = 0; s < 200; ++s) {
+      const btVector3 v = slow->getLinearVelocity();
+      slow->setLinearVelocity(btVector3(0.05, 0, std::min(v.z(), btScalar(0))));
+      step();
+    }
+    o.frozen_after_slow = scene.grains.frozen_count();
+    o.pebble_z = sim::to_eigen(slow->getWorldTransform().getOrigin()).z();
+    // dropped from 10 cm: it hits at 1.4 m/s
+    btRigidBody* fast = world.add_sphere("pebble", 0.008, 0.001, at(scene.origin + Vector3d(0, 0, 0.15)), {0.4});
+    fast->forceActivationState(DISABLE_DEACTIVATION);
+    for (int s = 0; s < 250; ++s) step();
+    o.frozen_after_fast = scene.grains.frozen_count();
+    return o;
+  };
+  const Outcome a = run(0.1);
+  INFO("frozen " << a.frozen_before << ", after the slow pebble " << a.frozen_after_slow << ", after the fast " << a.frozen_after_fast);
+  CHECK(a.frozen_before >= 50);
+  CHECK(a.frozen_after_slow == a.frozen_before);  // it rolled over frozen grains, waking none
+  CHECK(a.pebble_z > a.pile_top - 0.016);  // on the pile, not through it
+  CHECK(a.frozen_after_fast < a.frozen_after_slow);  // the fast one woke those it hit
+  const Outcome b = run(0.0);  // the wake speed is the rest speed: the slow pebble wakes those it touches
+  CHECK(b.frozen_before == a.frozen_before);
+  CHECK(b.frozen_after_slow < b.frozen_before);
+}
+
 TEST_CASE("grains poured onto a bed rest on it, none passing below its top", "[sim][materials]") {
   sim::World world;
   const double inner = 0.06, top = 0.08;
@@ -214,7 +263,7 @@ TEST_CASE("grains poured onto a bed rest on it, none passing below its top", "[s
   const tooluse::TriangleMesh placed = tooluse::transformed(pot, Eigen::Affine3d(Eigen::Translation3d(origin)));
   const tooluse::HeightMap map = tooluse::height_map(placed, 0.004);
   const tooluse::Pool below = tooluse::pool_up_to(map, origin.z() + top);
-  const sim::GrainsOptions options = BowlWithGrains::options(80, 0.0);
+  const sim::GrainsOptions options = BowlWithGrains::options(80, 0.0, 0.0);
   const sim::GrainBed bed(world, tooluse::lattice_over(map, below, 1.8 * options.radius, options.radius), origin.z() + top, options);
   const sim::Grains grains(world, origin + Vector3d(0, 0, 0.16), 0.7 * inner, options);
   world.run_for(2.5);

@@ -20,6 +20,9 @@ struct Cut {
   using Parameters = CutParameters;
   Parameters settings{};
 
+  /// At 5 mm against Bullet's 2 cm the bundled cut's physics takes 1.6 s against 2.2 s, and the
+  /// cut sweeps end as they did (docs/sim.md).
+  double contact_breaking_threshold() const { return 0.005; }
   std::string name() const { return "cut"; }
   std::string metric_name() const { return "glue joints left across the cut"; }
   bool needs_container() const { return false; }

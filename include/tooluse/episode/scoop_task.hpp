@@ -34,6 +34,9 @@ struct Scoop {
   /// 8 mm grains need no finer step: ycb-scoop at 5 ms held 3 or more grains in 8 of 52 trials
   /// (5 at 2 ms), in under half the wall time.
   double physics_dt() const { return 5e-3; }
+  /// Bullet's 2 cm keeps contacts among grains that do not touch: at 5 mm the bundled scoop's
+  /// physics takes 1.9 s against 2.6 s, and the scoop sweeps end as they did (docs/sim.md).
+  double contact_breaking_threshold() const { return 0.005; }
   std::string name() const { return "scoop"; }
   std::string metric_name() const { return "grains held after the lift"; }
   bool needs_container() const { return true; }
@@ -117,8 +120,8 @@ struct Scoop {
     material.contents_depth =
         perception::contents_depth(c.model, scan_mesh(seen, stage.head_views, stage.options.scan.camera, stage.options.seed + 2).points);
     // Neither the bottom nor the contents seen through the mouth: the head looks again from as
-    // high as the torso goes, down a narrow neck (gen:jar:1 on seed 1: nothing within the mouth
-    // from the usual height, for every tool).
+    // high as the torso goes, down a narrow neck (gen:jar:1 on seed 3: nothing within the mouth
+    // from the usual height).
     const double raise = stage.robot.world_p_camera_raised.z() - stage.robot.world_p_camera.z();
     if (!material.contents_depth && c.model.depth_is_lower_bound && raise > 0) {
       material.contents_depth = perception::contents_depth(

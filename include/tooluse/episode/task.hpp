@@ -19,6 +19,8 @@
 //   double collision_cell(const perception::ToolPerception&, double cell) const   the tool's grid cell
 //   double physics_dt() const                                             s per physics step its material
 //                                                                         needs (sim::WorldOptions's 2 ms)
+//   double contact_breaking_threshold() const                             m, Bullet's, that its material
+//                                                                         needs (sim::WorldOptions's 2 cm)
 //   double settle_seconds(const Stage&, const Material&) const            stillness before the skill (1 s)
 //   void after_settle(Stage&, Material&)                                  e.g. look at the material again
 //   void step(Stage&, Material&)                                          before every physics step

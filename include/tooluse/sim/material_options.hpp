@@ -28,11 +28,10 @@ struct ButterOptions {
 struct PhysicsOptions {
   double dt = 0;  ///< s per step; 0: the step the task's material needs (EpisodeTask's physics_dt)
   int solver_iterations = 10;
-  /// m, Bullet's (its default 2 cm). With the broadphase margin, chosen on the bundled scenes
-  /// (docs/sim.md): 5 mm and 2 mm cut the cut's physics from 3.1 to 1.6 s and the scoop's by
-  /// 40 %, outcomes unchanged over the sweeps.
-  double contact_breaking_threshold = 0.005;
-  double broadphase_margin = 0.002;  ///< m, Bullet's gDbvtMargin (its default 5 cm)
+  /// m, Bullet's; 0: what the task's material needs (EpisodeTask's contact_breaking_threshold,
+  /// else sim::WorldOptions's 2 cm)
+  double contact_breaking_threshold = 0;
+  double broadphase_margin = 0.002;  ///< m, Bullet's gDbvtMargin (its default 5 cm; docs/sim.md)
 };
 
 struct GrainsOptions {

@@ -75,10 +75,11 @@ struct WorldOptions {
   /// Collision margin of convex shapes. Bullet's default (4 cm) inflates every bounding box and
   /// makes shapes near a container's triangles cost many tests; 2 mm keeps contacts crisp.
   double collision_margin = 0.002;
-  /// Bullet's contact-breaking threshold, m (its default 0.02). Every moving body's broadphase
-  /// box is grown by it, so each 8 mm grain in a pile pairs with dozens of neighbours it does not
-  /// touch. Bullet keeps it for the whole process: a World sets it when it is built.
-  double contact_breaking_threshold = PhysicsOptions{}.contact_breaking_threshold;
+  /// Bullet's contact-breaking threshold, m (its default 0.02): contacts are kept this far apart
+  /// and every moving body's broadphase box is grown by it. Bullet keeps it for the whole
+  /// process: a World sets it when it is built. The butter needs Bullet's 2 cm (at 5 mm, 168 of
+  /// 180 held-out scrapes against 175); grains and the block do not (docs/sim.md).
+  double contact_breaking_threshold = 0.02;
   /// How far the broadphase's tree fattens a moving body's box (Bullet's gDbvtMargin, 5 cm by
   /// default), so that it need not update the tree each step. Two bodies pair while their fat
   /// boxes overlap, and a pair, once made, stays until one of them leaves its fat box: every
