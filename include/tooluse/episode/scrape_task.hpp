@@ -20,6 +20,9 @@ struct Scrape {
   using Parameters = ScrapeParameters;
   Parameters settings{};
 
+  /// Nothing of the scrape rests in a pile: Bullet's 5 cm spares the tree the moving arm's
+  /// updates, and the bundled scrape's steps take 1.31 s against 1.40 s at 2 mm (docs/sim.md).
+  double broadphase_margin() const { return 0.05; }
   std::string name() const { return "scrape"; }
   std::string metric_name() const { return "material inside the container"; }
   bool needs_container() const { return true; }

@@ -86,7 +86,7 @@ inline const std::vector<EpisodeSetting>& episode_settings() {
     s.push_back(setting("physics.dt", "s", "per physics step (0: the step the task's material needs)", [](EpisodeOptions& o) -> double& { return o.physics.dt; }, 0.0, 0.01));
     s.push_back(setting("physics.solver_iterations", "count", "of Bullet's contact solver per step", [](EpisodeOptions& o) -> int& { return o.physics.solver_iterations; }, 1, 1000));
     s.push_back(setting("physics.contact_breaking_threshold", "m", "Bullet's: contacts kept this far apart, and every moving body's broadphase box grown by it (0: what the task's material needs)", [](EpisodeOptions& o) -> double& { return o.physics.contact_breaking_threshold; }, 0.0, 0.1));
-    s.push_back(setting("physics.broadphase_margin", "m", "Bullet's: how far a moving body's broadphase box is fattened; bodies pair while their fat boxes overlap", [](EpisodeOptions& o) -> double& { return o.physics.broadphase_margin; }, 1e-4, 0.5));
+    s.push_back(setting("physics.broadphase_margin", "m", "Bullet's: how far a moving body's broadphase box is fattened; bodies pair while their fat boxes overlap (0: what the task's material needs)", [](EpisodeOptions& o) -> double& { return o.physics.broadphase_margin; }, 0.0, 0.5));
     s.push_back(setting("episode.container_triangle_budget", "count", "triangles of the container's collision mesh at most", [](EpisodeOptions& o) -> int& { return o.container_triangle_budget; }, 12, 1e7));
 
     s.push_back(setting("episode.container_x", "m", "where the container stands: from the table's centre, away from the robot", [](EpisodeOptions& o) -> double& { return o.container_offset.x(); }, -0.5, 0.5));

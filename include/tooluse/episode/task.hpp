@@ -21,6 +21,8 @@
 //                                                                         needs (sim::WorldOptions's 2 ms)
 //   double contact_breaking_threshold() const                             m, Bullet's, that its material
 //                                                                         needs (sim::WorldOptions's 2 cm)
+//   double broadphase_margin() const                                      m, Bullet's, that its material
+//                                                                         needs (sim::WorldOptions's 2 mm)
 //   double settle_seconds(const Stage&, const Material&) const            stillness before the skill (1 s)
 //   void after_settle(Stage&, Material&)                                  e.g. look at the material again
 //   void step(Stage&, Material&)                                          before every physics step

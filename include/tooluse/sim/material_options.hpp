@@ -31,7 +31,9 @@ struct PhysicsOptions {
   /// m, Bullet's; 0: what the task's material needs (EpisodeTask's contact_breaking_threshold,
   /// else sim::WorldOptions's 2 cm)
   double contact_breaking_threshold = 0;
-  double broadphase_margin = 0.002;  ///< m, Bullet's gDbvtMargin (its default 5 cm; docs/sim.md)
+  /// m, Bullet's gDbvtMargin; 0: what the task's material needs (EpisodeTask's
+  /// broadphase_margin, else sim::WorldOptions's 2 mm)
+  double broadphase_margin = 0;
 };
 
 struct GrainsOptions {

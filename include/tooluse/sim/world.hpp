@@ -80,12 +80,12 @@ struct WorldOptions {
   /// process: a World sets it when it is built. The butter needs Bullet's 2 cm (at 5 mm, 168 of
   /// 180 held-out scrapes against 175); grains and the block do not (docs/sim.md).
   double contact_breaking_threshold = 0.02;
-  /// How far the broadphase's tree fattens a moving body's box (Bullet's gDbvtMargin, 5 cm by
-  /// default), so that it need not update the tree each step. Two bodies pair while their fat
-  /// boxes overlap, and a pair, once made, stays until one of them leaves its fat box: every
+  /// How far the broadphase's tree fattens a moving body's box (Bullet's gDbvtMargin, its default
+  /// 5 cm), so that it need not update the tree each step. Two bodies pair while their fat boxes
+  /// overlap, and a pair, once made, stays until one of them leaves its fat box: at 5 cm every
   /// 8 mm grain of a resting pile stays paired with the grains 10 cm around it. Process-wide,
   /// like the threshold.
-  double broadphase_margin = PhysicsOptions{}.broadphase_margin;
+  double broadphase_margin = 0.002;
 };
 
 /// Surface properties of a body.
