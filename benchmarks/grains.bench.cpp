@@ -3,10 +3,10 @@
 // for 1.5 s, then a spoon-sized box (6 x 4 x 1 cm) pushed back and forth through them at
 // 0.1 m/s, its underside 2.5 cm above the floor (no grain squeezed under it). Timed: the steps
 // of the push, at 2 ms (the world's default).
-// Bullet (double precision, the project's World; with Bullet's contact-breaking threshold and
-// broadphase margin, 20 and 50 mm, and with the World's, 5 and 2 mm) against MuJoCo 2.2.2 (pyramidal cones, sparse Jacobians; Newton, CG and PGS
-// solvers). Counters: ms_per_step, and grains_in_tub at the end, which says that the engine
-// kept the pile in the tub.
+// Bullet (double precision, the project's World; with its own contact-breaking threshold and
+// broadphase margin, 20 and 50 mm, with the scoop's, 5 and 2 mm, and with each alone) against
+// MuJoCo 2.2.2 (pyramidal cones, sparse Jacobians; Newton, CG and PGS solvers). Counters:
+// ms_per_step, and grains_in_tub at the end, which says that the engine kept the pile in the tub.
 #include <benchmark/benchmark.h>
 #include <mujoco/mujoco.h>
 
@@ -78,7 +78,8 @@ void BM_GrainScene_Bullet(benchmark::State& state) {
   options.physics_dt = dt;
   options.contact_breaking_threshold = 1e-3 * static_cast<double>(state.range(1));
   options.broadphase_margin = 1e-3 * static_cast<double>(state.range(2));
-  state.SetLabel("contact-breaking threshold " + std::to_string(state.range(1)) + " mm, broadphase margin " + std::to_string(state.range(2)) + " mm");
+  state.SetLabel("contact-breaking threshold " + std::to_string(state.range(1)) + " mm, broadphase margin " +
+                 std::to_string(state.range(2)) + " mm");
   sim::World world(options);
   Eigen::Isometry3d floor = Eigen::Isometry3d::Identity();
   floor.translation() = Vector3d(0, 0, -wall_half_thickness);

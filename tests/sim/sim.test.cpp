@@ -206,7 +206,8 @@ TEST_CASE("grains at rest away from a moving body freeze, and wake when it comes
   CHECK(a.end == b.end);  // freezing and waking follow from the state alone
 }
 
-TEST_CASE("a frozen grain wakes when a body faster than the wake speed hits it, not when one settles on it", "[sim][materials]") {
+TEST_CASE("a frozen grain wakes when a body faster than the wake speed hits it, not when a slower one rolls over it",
+          "[sim][materials]") {
   struct Outcome {
     int frozen_before = 0, frozen_after_slow = 0, frozen_after_fast = 0;
     double pebble_z = 0, pile_top = 0;

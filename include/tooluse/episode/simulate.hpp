@@ -280,9 +280,11 @@ void simulate_here(T& task, const RobotSetup& robot, const EpisodeObject& tool_o
   if (options.physics.dt > 0) world_options.physics_dt = options.physics.dt;
   else if constexpr (requires { task.physics_dt(); }) world_options.physics_dt = task.physics_dt();
   world_options.solver_iterations = options.physics.solver_iterations;
-  if (options.physics.contact_breaking_threshold > 0) world_options.contact_breaking_threshold = options.physics.contact_breaking_threshold;
-  else if constexpr (requires { task.contact_breaking_threshold(); }) world_options.contact_breaking_threshold = task.contact_breaking_threshold();
-  if (options.physics.broadphase_margin > 0) world_options.broadphase_margin = options.physics.broadphase_margin;
+  const sim::PhysicsOptions& physics = options.physics;
+  if (physics.contact_breaking_threshold > 0) world_options.contact_breaking_threshold = physics.contact_breaking_threshold;
+  else if constexpr (requires { task.contact_breaking_threshold(); })
+    world_options.contact_breaking_threshold = task.contact_breaking_threshold();
+  if (physics.broadphase_margin > 0) world_options.broadphase_margin = physics.broadphase_margin;
   else if constexpr (requires { task.broadphase_margin(); }) world_options.broadphase_margin = task.broadphase_margin();
   world_options.table_top_centre.x() -= options.base_advance;  // the robot stays at the origin
   sim::World world(world_options);

@@ -102,7 +102,8 @@ class World {
     if (!options_.gravity.allFinite()) throw Error("gravity must be finite");
     if (!(options_.contact_breaking_threshold > 0) || options_.contact_breaking_threshold > 0.1)
       throw Error("the contact-breaking threshold must be in (0, 0.1] m");
-    if (!(options_.broadphase_margin > 0) || options_.broadphase_margin > 0.5) throw Error("the broadphase margin must be in (0, 0.5] m");
+    if (!(options_.broadphase_margin > 0) || options_.broadphase_margin > 0.5)
+      throw Error("the broadphase margin must be in (0, 0.5] m");
     gContactBreakingThreshold = options_.contact_breaking_threshold;
     gDbvtMargin = options_.broadphase_margin;
     configuration_ = std::make_unique<btDefaultCollisionConfiguration>();
