@@ -14,6 +14,7 @@ option(TOOLUSE_BUILD_EXAMPLES "Build the examples" ${PROJECT_IS_TOP_LEVEL})
 option(TOOLUSE_BUILD_APPS "Build the tooluse command-line program and the demo" ${PROJECT_IS_TOP_LEVEL})
 option(TOOLUSE_BUILD_COMPILED "Build tooluse::compiled: the perception pipeline and the bundled episodes compiled once (header-only use needs none of it)" ON)
 option(TOOLUSE_SANITIZE "Build the project's own binaries with ASan + UBSan" OFF)
+option(TOOLUSE_FUZZ "Build the libFuzzer targets of tests/fuzz and register their bounded runs as tests (clang)" OFF)
 set(TOOLUSE_ASSETS_DIR "${PROJECT_SOURCE_DIR}/../shared/assets" CACHE PATH
     "Folder with the PR2 URDF and the YCB objects; tests that need it register only when it exists")
 if(DEFINED ENV{TOOLUSE_ASSETS_DIR} AND NOT TOOLUSE_ASSETS_DIR_FROM_ENV_DONE)

@@ -2,6 +2,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <charconv>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -73,20 +74,6 @@ ep::EpisodeObject episode_object(const std::string& source, bool tool, const std
   return o;
 }
 
-/// gen:KIND:A-B as the names gen:KIND:A … gen:KIND:B, every kind of the role for KIND `all`.
-std::vector<std::string> expand_generated(const std::string& item, bool tool) {
-  const auto colon = item.find(':', 4), dash = item.find('-', colon == std::string::npos ? 0 : colon);
-  if (colon == std::string::npos || dash == std::string::npos) return {item};
-  const std::string kind = item.substr(4, colon - 4);
-  const tooluse::CorpusName first = *tooluse::parse_corpus_name(item.substr(0, dash)), last = *tooluse::parse_corpus_name("gen:" + kind + ":" + item.substr(dash + 1));
-  if (last.index < first.index || last.index - first.index >= 100000) throw tooluse::Error("the range of '" + item + "' is empty or too long");
-  const std::vector<std::string> kinds = kind == "all" ? (tool ? tooluse::corpus_tool_kinds() : tooluse::corpus_container_kinds()) : std::vector<std::string>{kind};
-  std::vector<std::string> out;
-  for (const auto& k : kinds)
-    for (std::uint64_t i = first.index; i <= last.index; ++i) out.push_back(tooluse::CorpusName{k, i}.str());
-  return out;
-}
-
 /// "a,b,c": each item a mesh file, a folder of mesh files (sorted), a bundled name, `kitchen` for
 /// every bundled object of the kind, or generated objects (gen:KIND:INDEX, gen:KIND:A-B, gen:all:A-B).
 std::vector<std::string> expand_sources(const std::string& list, bool tool) {
@@ -95,11 +82,8 @@ std::vector<std::string> expand_sources(const std::string& list, bool tool) {
   for (std::string item; std::getline(ss, item, ',');) {
     if (item.empty()) continue;
     if (item.rfind("gen:", 0) == 0) {
-      for (auto& name : expand_generated(item, tool)) {
-        const tooluse::CorpusName n = *tooluse::parse_corpus_name(name);
-        (void)(tool ? tooluse::corpus_tool(n).shape.object.name : tooluse::corpus_container(n).shape.object.name);  // an unknown kind fails here, not mid-sweep
-        out.push_back(std::move(name));
-      }
+      const auto names = tooluse::expand_corpus_names(item, tool ? tooluse::corpus_tool_kinds() : tooluse::corpus_container_kinds());
+      out.insert(out.end(), names.begin(), names.end());
     } else if (item == "kitchen") {
       const auto names = tool ? tooluse::kitchen_tool_names() : tooluse::kitchen_container_names();
       out.insert(out.end(), names.begin(), names.end());
@@ -264,8 +248,14 @@ int run_trials_command(const TrialsArguments& a) {
   const tooluse::Task task = tooluse::parse_task(a.task);
   int shard = 0, shards = 1;
   if (!a.shard.empty()) {
-    if (std::sscanf(a.shard.c_str(), "%d/%d", &shard, &shards) != 2 || shards < 1 || shard < 0 || shard >= shards)
-      throw tooluse::Error("--shard must be I/N with 0 <= I < N, got '" + a.shard + "'");
+    const auto slash = a.shard.find('/');
+    const char* text = a.shard.data();
+    const auto [i_end, i_ec] = std::from_chars(text, text + (slash == std::string::npos ? a.shard.size() : slash), shard);
+    const auto [n_end, n_ec] = slash == std::string::npos ? std::from_chars_result{text, std::errc::invalid_argument}
+                                                           : std::from_chars(text + slash + 1, text + a.shard.size(), shards);
+    if (slash == std::string::npos || i_ec != std::errc() || n_ec != std::errc() || i_end != text + slash || n_end != text + a.shard.size() ||
+        shards < 1 || shard < 0 || shard >= shards)
+      throw tooluse::Error("--shard takes I/N, whole numbers with 0 <= I < N, got '" + a.shard + "'");
   }
   if (a.seeds < 1) throw tooluse::Error("--seeds must be at least 1");
   const auto [base_options, settings] = episode_options(a.settings);  // a bad setting stops the sweep before it starts

@@ -18,10 +18,13 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <charconv>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <optional>
 
@@ -42,6 +45,21 @@
 namespace sq = tooluse::superquadric;
 
 namespace {
+
+/// A whole number from `lo` to `hi` as typed (digits only: no sign, no exponent, no wrap-around),
+/// checked before CLI11 converts it; the message names the range and the text.
+CLI::Validator whole_number(std::uint64_t lo, std::uint64_t hi) {
+  const std::string range = "a whole number from " + std::to_string(lo) + " to " + std::to_string(hi);
+  return CLI::Validator(
+      [lo, hi, range](std::string& text) -> std::string {
+        std::uint64_t value = 0;
+        const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+        if (text.empty() || text[0] == '+' || ec != std::errc() || end != text.data() + text.size() || value < lo || value > hi)
+          return "takes " + range + ", got '" + text + "'";
+        return {};
+      },
+      range);
+}
 
 int run_fit(const std::string& cloud_path, const std::string& model, const std::string& outliers, bool json,
             const std::string& surface, std::uint64_t seed) {
@@ -187,7 +205,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   fit->add_flag("--json", json, "print the result as JSON");
   fit->add_option("--surface", surface, "write the fitted surface as a PLY mesh");
-  fit->add_option("--seed", seed, "seed of the deterministic subsampling")->capture_default_str();
+  fit->add_option("--seed", seed, "seed of the deterministic subsampling")->check(whole_number(0, std::numeric_limits<std::uint64_t>::max()))->capture_default_str();
 
   auto* run = app.add_subcommand("run", "run a skill on the simulated PR2 (without --tool/--container: the task's bundled scene)");
   RunArguments ra;
@@ -196,7 +214,7 @@ int main(int argc, char** argv) {
   run->add_option("--container", ra.container, "container mesh or a bundled container's name");
   run->add_option("--tool-cloud", ra.tool_cloud, "the tool's point cloud, in the mesh's frame (default: scanned)");
   run->add_option("--container-cloud", ra.container_cloud, "the container's point cloud, in the mesh's frame (default: scanned)");
-  run->add_option("--seed", ra.seed, "seed of the scanner's noise")->capture_default_str();
+  run->add_option("--seed", ra.seed, "seed of the scanner's noise")->check(whole_number(0, std::numeric_limits<std::uint64_t>::max()))->capture_default_str();
   run->add_flag("--json", ra.json, "print the result as JSON");
   run->add_option("--out", ra.out_dir, "write result.json, trajectory.csv and the pictures here");
   run->add_flag("!--no-pictures", ra.pictures, "with --out: no scene pictures and no goal-distance plot");
@@ -208,7 +226,7 @@ int main(int argc, char** argv) {
   trials->add_option("--task", ta.task, "the skill")->check(CLI::IsMember({"scrape", "scoop", "cut"}))->required();
   trials->add_option("--tools", ta.tools, "comma-separated mesh files, folders of them, bundled names, or 'kitchen'")->required();
   trials->add_option("--containers", ta.containers, "the same for containers (default: kitchen; cut needs none)");
-  trials->add_option("--seeds", ta.seeds, "seeds 0..K-1 per pair")->capture_default_str();
+  trials->add_option("--seeds", ta.seeds, "seeds 0..K-1 per pair")->check(whole_number(1, 1000000))->capture_default_str();
   trials->add_option("--shard", ta.shard, "I/N: run only trials I, I+N, I+2N, ... (0 <= I < N), for parallel jobs");
   trials->add_option("--out", ta.out, "results file, one JSON line per trial (default: standard output)");
   trials->add_option("--set", ta.settings, "NAME=VALUE: change one of every episode's options (tooluse settings lists them)");
@@ -218,9 +236,9 @@ int main(int argc, char** argv) {
   PerceptionEvalArguments ea;
   eval->add_option("--containers", ea.containers, "bundled names or generated ones (gen:KIND:A-B, gen:all:A-B); gen:all:0-33 when neither list is given");
   eval->add_option("--tools", ea.tools, "bundled tool names or generated ones: segmentation, grasp, tip and fitness for every task against the truth");
-  eval->add_option("--seeds", ea.seeds, "scan seeds 0..K-1 per object")->capture_default_str();
+  eval->add_option("--seeds", ea.seeds, "scan seeds 0..K-1 per object")->check(whole_number(1, 1000000))->capture_default_str();
   eval->add_option("--out", ea.out, "also write one JSON line per scan here");
-  eval->add_option("--jobs", ea.jobs, "scans at once")->capture_default_str();
+  eval->add_option("--jobs", ea.jobs, "scans at once")->check(whole_number(1, 1024))->capture_default_str();
   eval->add_option("--set", ea.settings, "NAME=VALUE: change one of the episode's options (tooluse settings lists them)");
 
   auto* corpus = app.add_subcommand("corpus", "write generated objects as meshes (clean and as scanned) with their truth");

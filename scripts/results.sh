@@ -121,6 +121,17 @@ run_line() {  # NAME → the command, commit and day it ran, from its .run file
     run_line "$name"
     sed '/^Out of bounds:/,$d; /^Judged unlike the truth:/,$d' "$f"  # the tables; the stored file lists every scan out of bounds
   done
+  if [ -f "$dir/fuzz.txt" ]; then  # written by scripts/fuzz.sh --record
+    echo
+    echo "## fuzzing"
+    echo
+    mapfile -t run < "$dir/fuzz.run"
+    echo "\`bash ${run[0]}\` at ${run[1]}, ${run[2]}: every target to 10⁶ executions or the time limit, ASan + UBSan."
+    echo
+    echo '```'
+    cat "$dir/fuzz.txt"
+    echo '```'
+  fi
 } > "$page"
 echo "scripts/results.sh: wrote $page"
 {

@@ -3,7 +3,8 @@
 # configures, builds and runs either the demo or the test suite.
 #
 #   scripts/setup.sh demo [--out DIR]   build in Release and run the bundled demo
-#   scripts/setup.sh test [--no-sanitize] build, run ctest, then the ASan+UBSan stage
+#   scripts/setup.sh test [--no-sanitize] build, run ctest, then the ASan+UBSan stage (with 10 s of
+#                                         libFuzzer on every reader)
 #   scripts/setup.sh deps               only install the packages
 #
 # Environment: TOOLUSE_BUILD_DIR (default build/: the demo's build), TOOLUSE_TEST_BUILD_DIR
@@ -19,7 +20,7 @@ jobs="${TOOLUSE_JOBS:-2}"
 
 packages=(
   build-essential cmake ninja-build pkg-config lld
-  clang libclang-rt-14-dev   # the test build's compiler and its sanitizer runtimes
+  clang libclang-rt-14-dev libfuzzer-14-dev   # the test build's compiler, its sanitizer runtimes and libFuzzer
   libeigen3-dev libceres-dev liburdfdom-dev liburdfdom-headers-dev
   libpcl-dev libbullet-dev libbullet-extras-dev
   catch2 libbenchmark-dev libcli11-dev nlohmann-json3-dev libstb-dev libcairo2-dev libassimp-dev libnanoflann-dev parallel
@@ -108,8 +109,11 @@ case "$cmd" in
     if [ "$sanitize" -eq 1 ]; then
       # -O2: Eigen at -O0 is tens of times slower. -g1: line tables are all a sanitizer report
       # needs, and full debug info doubles the compile and link time of these translation units.
+      # The fuzz targets (tests/fuzz) build here too and fuzz every reader for 10 s each.
+      fuzz=OFF
+      [[ "$cxx" == *clang++* ]] && fuzz=ON
       configure "$test_build-asan" RelWithDebInfo "${compilers[@]}" -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG" \
-        -DTOOLUSE_BUILD_TESTS=ON -DTOOLUSE_SANITIZE=ON \
+        -DTOOLUSE_BUILD_TESTS=ON -DTOOLUSE_SANITIZE=ON -DTOOLUSE_FUZZ=$fuzz \
         -DTOOLUSE_BUILD_BENCHMARKS=OFF -DTOOLUSE_BUILD_EXAMPLES=OFF -DTOOLUSE_BUILD_APPS=OFF  # no program: CI's time is bounded
       cmake --build "$test_build-asan" -j"$jobs"
       ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \

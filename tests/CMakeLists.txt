@@ -115,6 +115,13 @@ if(TARGET 08_pour)
   set_tests_properties(example_pour_succeeds PROPERTIES TIMEOUT 900)
 endif()
 
+tooluse_add_test(NAME test_reader_regressions SOURCES fuzz/regressions.test.cpp LINK tooluse::episode tooluse::mesh)
+
+# Every reader and parser under libFuzzer, for a bounded time each (tests/fuzz/CMakeLists.txt).
+if(TOOLUSE_FUZZ)
+  add_subdirectory(fuzz)
+endif()
+
 # The command-line program, run as a user runs it.
 if(TARGET tooluse_cli)
   tooluse_add_test(NAME test_cli SOURCES apps/cli.test.cpp LINK tooluse::fit tooluse::io)

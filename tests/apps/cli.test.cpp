@@ -1,5 +1,6 @@
 // The tooluse program as a user runs it: files in, JSON out, clear errors and exit codes.
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -78,6 +79,38 @@ TEST_CASE("tooluse fit fails clearly on bad input", "[cli][errors]") {
   const Run bad_outliers = run("fit x.xyz --outliers everywhere");
   CHECK(bad_outliers.exit_code != 0);
   CHECK(bad_outliers.out.find("everywhere") != std::string::npos);
+}
+
+TEST_CASE("tooluse answers a malformed cloud file with one error line and nothing else", "[cli][errors]") {
+  // Each once crashed or printed a dependency's messages first (PCL's readers).
+  std::ofstream("cli_garbage.pcd") << "garbage\n";
+  std::ofstream("cli_garbage.ply") << "ply\nformat ascii 1.0\nelement vertex 100000000\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
+  std::ofstream("cli_empty.pcd");
+  for (const char* file : {"cli_garbage.pcd", "cli_garbage.ply", "cli_empty.pcd"}) {
+    for (const std::string command : {"fit ", "features tool ", "features container "}) {
+      const Run r = run(command + file);
+      INFO(command << file << ": " << r.out);
+      CHECK(r.exit_code == 1);
+      CHECK(r.out.rfind("error: ", 0) == 0);
+      CHECK(r.out.find(file) != std::string::npos);
+      CHECK(std::count(r.out.begin(), r.out.end(), '\n') == 1);
+    }
+    std::remove(file);
+  }
+}
+
+TEST_CASE("seeds and counts on the command line are range-checked", "[cli][errors]") {
+  for (const char* args : {"run --seed -1", "run --seed 99999999999999999999", "fit x.xyz --seed -1", "trials --task scrape --tools kitchen --seeds 0",
+                           "trials --task scrape --tools kitchen --seeds -3", "eval-perception --jobs 0"}) {
+    const Run r = run(args);
+    INFO(args << ": " << r.out);
+    CHECK(r.exit_code != 0);
+    CHECK(r.out.find("--seed") + r.out.find("--jobs") != 2 * std::string::npos);
+    CHECK(r.out.find("a whole number from") != std::string::npos);
+  }
+  const Run shard = run("trials --task scrape --tools kitchen --shard 1/2x --out cli_shard.jsonl");
+  CHECK(shard.exit_code == 1);
+  CHECK(shard.out.find("--shard takes I/N") != std::string::npos);
 }
 
 TEST_CASE("tooluse features tool prints the features a skill needs", "[cli][perception]") {

@@ -74,37 +74,70 @@ inline void to_json(nlohmann::json& j, const EpisodeResult& r) {
   if (r.out_of_reach) j["out_of_reach"] = true;
 }
 
+namespace detail {
+/// nlohmann's message without its "[json.exception.type_error.302] " tag.
+inline std::string json_message(const nlohmann::json::exception& e) {
+  const std::string what = e.what();
+  const auto tag_end = what.find("] ");
+  return what.rfind("[json.exception.", 0) == 0 && tag_end != std::string::npos ? what.substr(tag_end + 2) : what;
+}
+
+/// Reads `key` into `out` when the record has it; a value of the wrong shape is an Error naming
+/// the key.
+template <class T>
+void read_record_field(const nlohmann::json& j, const char* key, T& out) {
+  const auto it = j.find(key);
+  if (it == j.end()) return;
+  try {
+    it->get_to(out);
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(std::string("episode record: '") + key + "': " + json_message(e));
+  }
+}
+}  // namespace detail
+
 /// Reads a record back: "task", "tool", "container" and "success" are required (a trial that
 /// failed before its episode ran has only those and a reason); what else is there is read. The
-/// goals come back with their targets only.
+/// goals come back with their targets only. A missing key or a value of the wrong type is a
+/// tooluse::Error naming the key.
 inline void from_json(const nlohmann::json& j, EpisodeResult& r) {
+  if (!j.is_object()) throw Error(std::string("episode record is a JSON ") + j.type_name() + ", not an object");
   for (const char* key : {"task", "tool", "container", "success"})
     if (!j.contains(key)) throw Error(std::string("episode record has no '") + key + "'");
-  j.at("task").get_to(r.task);
-  j.at("tool").get_to(r.tool);
-  j.at("container").get_to(r.container);
-  j.at("success").get_to(r.success);
-  r.reason = j.value("reason", std::string());
-  if (j.contains("metric")) j.at("metric").get_to(r.metric);
-  if (j.contains("phases")) j.at("phases").get_to(r.phases);
-  r.goals.clear();
-  for (const auto& g : j.value("goals", nlohmann::json::array())) {
-    const auto target = g.at("target").get<std::array<double, 3>>();
-    r.goals.push_back({g.at("phase").get<std::string>(), Vector3d(target[0], target[1], target[2])});
+  r = EpisodeResult{};
+  detail::read_record_field(j, "task", r.task);
+  detail::read_record_field(j, "tool", r.tool);
+  detail::read_record_field(j, "container", r.container);
+  detail::read_record_field(j, "success", r.success);
+  detail::read_record_field(j, "reason", r.reason);
+  detail::read_record_field(j, "metric", r.metric);
+  detail::read_record_field(j, "phases", r.phases);
+  std::vector<std::pair<std::string, std::array<double, 3>>> goals;
+  if (const auto it = j.find("goals"); it != j.end()) {
+    if (!it->is_array()) throw Error(std::string("episode record: 'goals' is a JSON ") + it->type_name() + ", not an array");
+    for (const auto& g : *it) {
+      std::pair<std::string, std::array<double, 3>> goal;
+      if (!g.is_object() || !g.contains("phase") || !g.contains("target"))
+        throw Error("episode record: each of 'goals' is an object with a 'phase' and a 'target'");
+      detail::read_record_field(g, "phase", goal.first);
+      detail::read_record_field(g, "target", goal.second);
+      goals.push_back(goal);
+    }
   }
-  r.sim_time_s = j.value("sim_time_s", 0.0);
-  r.grains_poured = j.value("grains_poured", 0);
-  r.grains_settled_in = j.value("grains_settled_in", 0);
-  r.grains_bed = j.value("grains_bed", 0);
-  r.grains_bed_depth = j.value("grains_bed_depth", 0.0);
-  r.wall_time_s = j.value("wall_time_s", 0.0);
-  r.perception_ms = j.value("perception_ms", 0.0);
-  r.rehearsal_ms = j.value("rehearsal_ms", 0.0);
-  r.physics_ms = j.value("physics_ms", 0.0);
-  r.warnings = j.value("warnings", std::vector<std::string>());
-  r.replayed = j.value("replayed", false);
-  r.base_advance = j.value("base_advance_m", 0.0);
-  r.out_of_reach = j.value("out_of_reach", false);
+  for (const auto& [phase, target] : goals) r.goals.push_back({phase, Vector3d(target[0], target[1], target[2])});
+  detail::read_record_field(j, "sim_time_s", r.sim_time_s);
+  detail::read_record_field(j, "grains_poured", r.grains_poured);
+  detail::read_record_field(j, "grains_settled_in", r.grains_settled_in);
+  detail::read_record_field(j, "grains_bed", r.grains_bed);
+  detail::read_record_field(j, "grains_bed_depth", r.grains_bed_depth);
+  detail::read_record_field(j, "wall_time_s", r.wall_time_s);
+  detail::read_record_field(j, "perception_ms", r.perception_ms);
+  detail::read_record_field(j, "rehearsal_ms", r.rehearsal_ms);
+  detail::read_record_field(j, "physics_ms", r.physics_ms);
+  detail::read_record_field(j, "warnings", r.warnings);
+  detail::read_record_field(j, "replayed", r.replayed);
+  detail::read_record_field(j, "base_advance_m", r.base_advance);
+  detail::read_record_field(j, "out_of_reach", r.out_of_reach);
 }
 
 /// time, then one column per joint (radians or metres), named in the header.

@@ -356,6 +356,26 @@ inline std::optional<CorpusName> parse_corpus_name(const std::string& name) {
   return CorpusName{name.substr(4, colon - 4), std::stoull(index)};
 }
 
+/// `gen:KIND:INDEX` or `gen:KIND:A-B` (KIND `all`: every one of `kinds`) as the names it stands
+/// for, each checked against `kinds`. Throws naming the item when it is malformed, names an
+/// unknown kind, or its range is empty or longer than 100 000 objects.
+inline std::vector<std::string> expand_corpus_names(const std::string& item, const std::vector<std::string>& kinds) {
+  if (item.rfind("gen:", 0) != 0) throw Error("'" + item + "' is not a generated object's name (gen:KIND:INDEX or gen:KIND:A-B)");
+  const auto colon = item.find(':', 4);
+  const auto dash = colon == std::string::npos ? std::string::npos : item.find('-', colon);
+  const std::string range_end = dash == std::string::npos ? std::string() : item.substr(dash + 1);
+  const CorpusName first = *parse_corpus_name(item.substr(0, dash));
+  const CorpusName last = dash == std::string::npos ? first : *parse_corpus_name("gen:" + first.kind + ":" + range_end);
+  if (last.index < first.index || last.index - first.index >= 100000) throw Error("the range of '" + item + "' is empty or too long");
+  const bool all = first.kind == "all";
+  if (!all && std::find(kinds.begin(), kinds.end(), first.kind) == kinds.end())
+    throw Error("'" + item + "': no generated kind '" + first.kind + "' (" + detail::known_list(kinds) + ", or all)");
+  std::vector<std::string> out;
+  for (const std::string& kind : all ? kinds : std::vector<std::string>{first.kind})
+    for (std::uint64_t i = first.index; i <= last.index; ++i) out.push_back(CorpusName{kind, i}.str());
+  return out;
+}
+
 /// A generated object: its clean shape with the truth, the defects its scan has, and the mesh as
 /// scanned. The simulation holds the clean shape (a real bowl has no holes); the camera sees the
 /// scanned one.
