@@ -19,6 +19,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
@@ -273,7 +274,15 @@ int main(int argc, char** argv) {
   auto* container = features->add_subcommand("container", "opening axis, rim, aperture centre, depth, edge point");
   std::vector<double> query;
   container->add_option("CLOUD", cloud_path, "point cloud file (metres), kitchen:NAME or gen:KIND:INDEX")->required();
-  container->add_option("--query", query, "X Y Z: also give the rim point nearest this point")->expected(3);
+  container->add_option("--query", query, "X Y Z: also give the rim point nearest this point")
+      ->expected(3)
+      ->check(CLI::Validator(
+          [](std::string& text) -> std::string {
+            double value = 0;
+            const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+            return ec == std::errc() && end == text.data() + text.size() && std::isfinite(value) ? "" : "takes finite numbers, got '" + text + "'";
+          },
+          "X Y Z"));
   container->add_flag("--json", json, "print the features as JSON");
   container->add_option("--picture", picture, "draw the cloud and the features (PNG)");
   container->add_flag("--complete", complete, "a bundled or generated object sampled whole instead of scanned");

@@ -181,7 +181,7 @@ TEST_CASE("tooluse run, trials and report explain bad input", "[cli][skills]") {
   SECTION("a shard that does not exist") {
     const Run r = run("trials --task cut --tools chef_knife --shard 2/2");
     CHECK(r.exit_code == 1);
-    CHECK_THAT(r.out, Catch::Contains("--shard must be I/N with 0 <= I < N"));
+    CHECK_THAT(r.out, Catch::Contains("--shard takes I/N, whole numbers with 0 <= I < N"));
   }
   SECTION("a folder without meshes") {
     std::filesystem::create_directories("cli_empty_folder");

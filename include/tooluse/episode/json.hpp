@@ -3,6 +3,7 @@
 // column, one row per recorded frame: enough to replay it on a robot).
 #include <array>
 #include <charconv>
+#include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <sstream>
@@ -155,9 +156,16 @@ inline void write_trajectory_csv(const std::string& path, const EpisodeResult& r
   if (!out) throw Error("writing trajectory '" + path + "' failed");
 }
 
+/// The largest trajectory file read, in bytes (a 20 s episode's is about 1 MB).
+inline constexpr std::uintmax_t max_trajectory_file_bytes = 256ull << 20;
+
 /// Reads what write_trajectory_csv wrote (or any CSV with a `time` column first and one column per
 /// joint, named in the header). Errors name the file, the line and what is wrong.
 inline JointTrajectory read_trajectory_csv(const std::string& path) {
+  std::error_code ec;
+  const std::uintmax_t bytes = std::filesystem::file_size(path, ec);
+  if (!ec && bytes > max_trajectory_file_bytes)
+    throw Error("trajectory '" + path + "' is " + std::to_string(bytes) + " bytes, more than the " + std::to_string(max_trajectory_file_bytes) + " read");
   std::ifstream in(path);
   if (!in) throw Error("cannot read trajectory '" + path + "'");
   JointTrajectory t;

@@ -3,6 +3,7 @@
 #include <console_bridge/console.h>
 #include <urdf_parser/urdf_parser.h>
 
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <mutex>
@@ -189,8 +190,15 @@ inline RobotModel parse_urdf(std::string_view urdf_text, const std::string& sour
   }
 }
 
+/// The largest URDF file read, in bytes (a real robot's is well under 1 MiB).
+inline constexpr std::uintmax_t max_urdf_file_bytes = 64ull << 20;
+
 /// Reads and parses a URDF file; errors name the file.
 inline RobotModel load_urdf(const std::filesystem::path& path) {
+  std::error_code ec;
+  const std::uintmax_t bytes = std::filesystem::file_size(path, ec);
+  if (!ec && bytes > max_urdf_file_bytes)
+    throw Error("URDF file '" + path.string() + "' is " + std::to_string(bytes) + " bytes, more than the " + std::to_string(max_urdf_file_bytes) + " read");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error("cannot open URDF file '" + path.string() + "'");
   std::ostringstream text;

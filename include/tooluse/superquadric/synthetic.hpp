@@ -175,4 +175,26 @@ inline double recovery_error(const SuperquadricModel& truth, const SuperquadricM
   return 0.5 * (to_fitted + to_truth) / truth.scale.mean();
 }
 
+/// How a fit is scored against the truth: both surfaces sampled at equal arc length (each point
+/// stands for the same area), or on a regular grid of the parametric form, as EMS's own scripts
+/// score (η in [-π/2, π/2] by `rings`, ω in [-π, π) by `segments`). The grid puts far more points
+/// on a sharp shape's edges and corners, so a fit that rounds them off scores worse there.
+enum class RecoveryScoring { arc_length, parametric_grid };
+
+inline std::string_view to_string(RecoveryScoring s) { return s == RecoveryScoring::parametric_grid ? "parametric-grid" : "arc-length"; }
+
+/// The surface of `m` at a regular (η, ω) grid: rings × segments points.
+inline Points3 parametric_grid(const SuperquadricModel& m, int rings = 60, int segments = 120) {
+  return visit(m, [&](const auto& posed) { return Points3(triangle_mesh(posed, rings - 1, segments).vertices); });
+}
+
+/// recovery_error with the chosen scoring: arc length as above, or the mean of the two directed
+/// mean nearest-neighbour distances between the two 60 × 120 parametric grids, over the mean
+/// semi-axis of `truth`. Success is below 0.05 either way.
+inline double recovery_error(const SuperquadricModel& truth, const SuperquadricModel& fitted, RecoveryScoring scoring) {
+  if (scoring == RecoveryScoring::arc_length) return recovery_error(truth, fitted);
+  const Points3 a = parametric_grid(truth), b = parametric_grid(fitted);
+  return 0.5 * (detail::mean_nearest_distance(a, b) + detail::mean_nearest_distance(b, a)) / truth.scale.mean();
+}
+
 }  // namespace tooluse::superquadric
