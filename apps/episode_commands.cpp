@@ -233,7 +233,7 @@ std::set<std::string> trials_done(const std::string& path, const std::string& ta
     if (j.value("settings", nlohmann::json::object()) != (settings.empty() ? nlohmann::json::object() : settings))
       throw tooluse::Error(where + " was run with other settings (" + j.value("settings", nlohmann::json::object()).dump() + ")");
     if (!j.contains("tool_source") || !j.contains("seed")) throw tooluse::Error(where + " has no tool_source or seed");
-    done.insert(trial_key(j["tool_source"].get<std::string>(), j.value("container_source", ""), j["seed"].get<int>()));
+    done.insert(trial_key(j["tool_source"].get<std::string>(), j.value("container_source", ""), ep::record_int(j["seed"], "seed")));
     kept.push_back(lines[i]);
   }
   if (kept.size() != lines.size()) {
@@ -347,7 +347,7 @@ std::vector<TrialRecord> read_trials(const std::vector<std::string>& inputs) {
       }
       t.tool_source = j.value("tool_source", t.result.tool);
       t.container_source = j.value("container_source", t.result.container);
-      if (j.contains("seed")) t.seed = j["seed"].get<int>();
+      if (j.contains("seed")) t.seed = ep::record_int(j["seed"], "seed");
       trials.push_back(std::move(t));
     }
   }

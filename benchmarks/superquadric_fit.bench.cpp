@@ -72,33 +72,40 @@ void BM_Residual_Superellipsoid(benchmark::State& state) {
 }
 BENCHMARK(BM_Residual_Superellipsoid)->Arg(200)->Arg(1000);
 
-// The EMS protocol: each iteration fits `cases` fixed-seed shapes of one condition.
+// The EMS protocol: each iteration fits `cases` fixed-seed shapes of one condition, the cloud
+// sampled one way (arc length, voxel grid, parametric grid), and scores every fit both ways:
+// success_pct with arc-length surfaces, success_grid_pct with 60 x 120 parametric grids.
+// /<condition>/<cases>/<sampling>/<robust initial spread: 0 the default, mean-based; 1 median-based>
 void BM_Recovery(benchmark::State& state) {
   const auto condition = static_cast<sq::RecoveryCondition>(state.range(0));
   const int cases = static_cast<int>(state.range(1));
   const auto sampling = static_cast<sq::RecoverySampling>(state.range(2));
+  sq::FitOptions options;
+  options.explore_estimator.robust_initial_spread = options.refine_estimator.robust_initial_spread = state.range(3) != 0;
   std::vector<sq::RecoveryCase> inputs;
   for (int k = 0; k < cases; ++k) inputs.push_back(sq::make_recovery_case(condition, 1000 + static_cast<std::uint64_t>(k), sampling));
-  int successes = 0;
+  int successes = 0, grid_successes = 0;
   std::vector<double> times;
   double points = 0;
   for (auto _ : state) {
-    successes = 0;
+    successes = grid_successes = 0;
     times.clear();
     for (const auto& c : inputs) {
-      const sq::FitResult r = sq::fit(c.cloud);
+      const sq::FitResult r = sq::fit(c.cloud, options);
       times.push_back(r.time_ms);
       successes += sq::recovery_error(c.truth, r.model) < 0.05;
+      grid_successes += sq::recovery_error(c.truth, r.model, sq::RecoveryScoring::parametric_grid) < 0.05;
       points += static_cast<double>(c.cloud.cols());
     }
   }
   std::sort(times.begin(), times.end());
   state.SetLabel(std::string(sq::to_string(condition)) + ", " + std::string(sq::to_string(sampling)));
   state.counters["success_pct"] = 100.0 * successes / cases;
+  state.counters["success_grid_pct"] = 100.0 * grid_successes / cases;
   state.counters["median_fit_ms"] = times[times.size() / 2];
   state.counters["mean_points"] = points / (static_cast<double>(cases) * static_cast<double>(state.iterations()));
 }
-BENCHMARK(BM_Recovery)->ArgsProduct({{0, 1, 2, 3, 4, 5}, {100}, {0, 1}})->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Recovery)->ArgsProduct({{0, 1, 2, 3, 4, 5}, {120}, {0, 1, 2}, {0, 1}})->Iterations(1)->Unit(benchmark::kMillisecond);
 
 // The outlier model's settings on EMS's outliers and on clutter near the object, on seeds the tests
 // do not use (2000-2199): /<density: 0 uniform box, 1 box and Gaussian>/<prior share, %>/

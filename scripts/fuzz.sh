@@ -7,8 +7,9 @@
 # TARGET (default: all of them), two at a time, until N executions (default 1 000 000) or S seconds
 # (default 1 800). Corpora grow in build-fuzz/tests/fuzz/work/TARGET/corpus and are kept between
 # runs; a finding is written beside them and ends that target's run. Prints one line a target:
-# executions, seconds, and the finding if any; --record also writes those lines to
-# docs/results/fuzz.txt (and the command, commit and day to fuzz.run) for the results page.
+# executions, seconds, and the finding if any; --record also writes those lines into
+# docs/results/fuzz.txt, in place of the same targets' earlier lines (and the command, commit and
+# day to fuzz.run) for the results page.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${TOOLUSE_FUZZ_BUILD_DIR:-$root/build-fuzz}"
@@ -48,7 +49,8 @@ export -f fuzz_one
 export build root runs seconds
 table="$(printf "%s\n" "${targets[@]}" | xargs -P 2 -I{} bash -c 'fuzz_one {}' | sort)"
 echo "$table"
-if [ "$record" -eq 1 ]; then
-  echo "$table" > "$root/docs/results/fuzz.txt"
+if [ "$record" -eq 1 ]; then  # the lines of the targets run replace theirs; the others stay
+  kept="$(grep -v -E "^($(IFS='|'; echo "${targets[*]}")) " "$root/docs/results/fuzz.txt" 2>/dev/null || true)"
+  printf "%s\n%s\n" "$kept" "$table" | sed '/^$/d' | sort > "$root/docs/results/fuzz.txt"
   printf "scripts/fuzz.sh --runs %s --seconds %s\n%s\n%s\n" "$runs" "$seconds" "$(git -C "$root" rev-parse --short HEAD)" "$(date +%F)" > "$root/docs/results/fuzz.run"
 fi

@@ -21,6 +21,7 @@
 # containers 0-33 of every kind), perception-heldout (100-199), tools-dev and tools-heldout (the
 # generated tools, the same ranges: segmentation, grasp, tip and fitness per task), three scan
 # seeds each. The tool checks run on one job, which makes them bit-identical run to run.
+# superquadric-recovery: the fitter on the EMS protocol (BENCH, bench_superquadric_fit's BM_Recovery).
 # CLI (default build/apps/tooluse) is the program, SEEDS (default 1) the seeds per pair.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -72,6 +73,13 @@ if [ "${1:-}" = "--run" ]; then
         "$cli" eval-perception --containers "gen:all:$range" --seeds 3 --jobs 2 > "$dir/$name.md"
         { echo "eval-perception --containers gen:all:$range --seeds 3"; echo "$built_from"; date -u +%F; } > "$dir/$name.run"
         continue ;;
+      superquadric-recovery)
+        # BENCH (default build/benchmarks/bench_superquadric_fit): the EMS protocol, 120 cases per
+        # condition, every sampling, both scorings, both initial spreads
+        bench="${BENCH:-$root/build/benchmarks/bench_superquadric_fit}"
+        "$bench" --benchmark_filter='BM_Recovery/' --benchmark_format=json > "$dir/$name.json"
+        { echo "$(basename "$bench") --benchmark_filter=BM_Recovery/"; echo "$built_from"; date -u +%F; } > "$dir/$name.run"
+        continue ;;
       tools-dev | tools-heldout)
         range="$([ "$name" = tools-dev ] && echo 0-33 || echo 100-199)"
         "$cli" eval-perception --tools "gen:all:$range" --seeds 3 --jobs 1 > "$dir/perception-$name.md"
@@ -121,6 +129,24 @@ run_line() {  # NAME → the command, commit and day it ran, from its .run file
     run_line "$name"
     sed '/^Out of bounds:/,$d; /^Judged unlike the truth:/,$d' "$f"  # the tables; the stored file lists every scan out of bounds
   done
+  if [ -f "$dir/superquadric-recovery.json" ]; then
+    echo
+    echo "## superquadric-recovery"
+    echo
+    mapfile -t run < "$dir/superquadric-recovery.run"
+    echo "\`${run[0]}\` at ${run[1]}, ${run[2]}: 120 cases per condition (seeds 1000-1119); success below 0.05,"
+    echo "scored at arc length and on the 60 x 120 parametric grid; the initial spread mean-based (the default) or median-based."
+    echo
+    echo "| condition | cloud sampled | initial spread | success, arc length | success, parametric grid | median fit |"
+    echo "|---|---|---|---|---|---|"
+    python3 -c '
+import json, sys
+for b in json.load(open(sys.argv[1]))["benchmarks"]:
+    spread = "median" if b["name"].split("/")[4] == "1" else "mean"
+    condition, sampling = b["label"].split(", ")
+    print("| %s | %s | %s | %.1f %% | %.1f %% | %.2f ms |" % (condition, sampling, spread, b["success_pct"], b["success_grid_pct"], b["median_fit_ms"]))
+' "$dir/superquadric-recovery.json"
+  fi
   if [ -f "$dir/fuzz.txt" ]; then  # written by scripts/fuzz.sh --record
     echo
     echo "## fuzzing"

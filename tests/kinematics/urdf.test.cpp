@@ -57,6 +57,12 @@ TEST_CASE("URDF errors name the problem", "[kinematics][urdf]") {
   CHECK_THROWS_WITH(kin::load_urdf("/nonexistent/robot.urdf"), Contains("/nonexistent/robot.urdf"));
 }
 
+TEST_CASE("a '%' outside comments is refused before the URDF parser prints it as a format", "[kinematics][urdf][errors]") {
+  // urdfdom 3.0 hands unparsable text to printf as the format: "%n" there wrote through a garbage pointer
+  CHECK_THROWS_WITH(kin::parse_urdf(robot(two_links + joint("revo%nlute"))), Contains("'%' outside a comment"));
+  CHECK_NOTHROW(kin::parse_urdf("<!-- 100% made for the test -->" + robot(two_links + joint("fixed"))));
+}
+
 TEST_CASE("RobotModel::build checks trees made in code", "[kinematics][urdf]") {
   std::vector<kin::Link> links(3);
   links[0].name = "a";

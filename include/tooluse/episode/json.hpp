@@ -3,6 +3,9 @@
 // column, one row per recorded frame: enough to replay it on a robot).
 #include <array>
 #include <charconv>
+#include <cstdint>
+#include <limits>
+#include <type_traits>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -27,6 +30,18 @@ inline void from_json(const nlohmann::json& j, Metric& m) {
 
 namespace tooluse::episode {
 
+/// A JSON value as an int: a whole number within int's range, else a tooluse::Error naming `key`
+/// (nlohmann's own conversion of 1e300 to int is undefined behaviour).
+inline int record_int(const nlohmann::json& value, const std::string& key) {
+  if (value.is_number_integer()) {
+    if (value.is_number_unsigned() ? value.get<std::uint64_t>() <= static_cast<std::uint64_t>(std::numeric_limits<int>::max())
+                                   : value.get<std::int64_t>() >= std::numeric_limits<int>::min() &&
+                                         value.get<std::int64_t>() <= std::numeric_limits<int>::max())
+      return static_cast<int>(value.get<std::int64_t>());
+  }
+  throw Error("episode record: '" + key + "' is not a whole number within int's range");
+}
+
 inline void to_json(nlohmann::json& j, const PhaseReport& p) {
   j = {{"name", p.name},       {"start", p.start_time},           {"end", p.end_time}, {"reason", p.reason},
        {"reached", p.reached}, {"final_distance", p.final_distance}, {"ticks", p.ticks}, {"arm_contact_s", p.arm_contact_seconds}};
@@ -38,7 +53,7 @@ inline void from_json(const nlohmann::json& j, PhaseReport& p) {
   j.at("reason").get_to(p.reason);
   j.at("reached").get_to(p.reached);
   j.at("final_distance").get_to(p.final_distance);
-  j.at("ticks").get_to(p.ticks);
+  p.ticks = record_int(j.at("ticks"), "ticks");
   j.at("arm_contact_s").get_to(p.arm_contact_seconds);
 }
 
@@ -90,7 +105,8 @@ void read_record_field(const nlohmann::json& j, const char* key, T& out) {
   const auto it = j.find(key);
   if (it == j.end()) return;
   try {
-    it->get_to(out);
+    if constexpr (std::is_same_v<T, int>) out = record_int(*it, key);
+    else it->get_to(out);
   } catch (const nlohmann::json::exception& e) {
     throw Error(std::string("episode record: '") + key + "': " + json_message(e));
   }
@@ -162,9 +178,9 @@ inline constexpr std::uintmax_t max_trajectory_file_bytes = 256ull << 20;
 /// Reads what write_trajectory_csv wrote (or any CSV with a `time` column first and one column per
 /// joint, named in the header). Errors name the file, the line and what is wrong.
 inline JointTrajectory read_trajectory_csv(const std::string& path) {
-  std::error_code ec;
-  const std::uintmax_t bytes = std::filesystem::file_size(path, ec);
-  if (!ec && bytes > max_trajectory_file_bytes)
+  std::error_code size_error;
+  const std::uintmax_t bytes = std::filesystem::file_size(path, size_error);
+  if (!size_error && bytes > max_trajectory_file_bytes)
     throw Error("trajectory '" + path + "' is " + std::to_string(bytes) + " bytes, more than the " + std::to_string(max_trajectory_file_bytes) + " read");
   std::ifstream in(path);
   if (!in) throw Error("cannot read trajectory '" + path + "'");

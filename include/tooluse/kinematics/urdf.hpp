@@ -82,8 +82,26 @@ inline Shape to_shape(const urdf::Pose& origin, const urdf::GeometrySharedPtr& g
   return s;
 }
 
+/// urdfdom 3.0 passes parts of the text it could not parse to printf as the format itself, so a
+/// '%' there reads or writes through garbage pointers (found by fuzz_urdf). Such text is refused
+/// before urdfdom sees it; a '%' inside an XML comment is harmless and allowed.
+inline void refuse_format_characters(std::string_view text, const std::string& source) {
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if (text.compare(i, 4, "<!--") == 0) {
+      const std::size_t end = text.find("-->", i + 4);
+      if (end == std::string_view::npos) break;  // an unclosed comment: urdfdom's parser reports it
+      i = end + 2;
+      continue;
+    }
+    if (text[i] == '%')
+      throw Error(source + " has a '%' outside a comment (character " + std::to_string(i + 1) +
+                  "), which the URDF parser would misread as a printf format");
+  }
+}
+
 /// urdfdom's model of the text; its console messages are collected into the error.
 inline urdf::ModelInterfaceSharedPtr parse_with_urdfdom(std::string_view urdf_text, const std::string& source) {
+  refuse_format_characters(urdf_text, source);
   urdf::ModelInterfaceSharedPtr urdf_model;
   std::string messages;
   {

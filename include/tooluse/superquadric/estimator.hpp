@@ -15,6 +15,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <vector>
 
 #include "tooluse/core/error.hpp"
 #include "tooluse/geometry/points.hpp"
@@ -46,6 +47,12 @@ struct EstimatorOptions {
   /// Semi-axes may not exceed this multiple of the inliers' extent along them: without it a large
   /// shape whose surface merely passes through a thin plate or a bent rod explains the points too.
   double max_scale_over_extent = 2.0;
+  /// The first E-step's spread. false (the default): the mean squared residual at the start over
+  /// 3. true: at most the median squared residual, so that the start explains about half of the
+  /// points whatever the outliers (with the mean, 40 % of stray points far out make every point an
+  /// inlier at first, and the first steps fit them); measured on the recovery protocol in
+  /// docs/superquadric.md, not yet on perception's part and container fits.
+  bool robust_initial_spread = false;
 };
 
 struct EstimatorReport {
@@ -84,7 +91,7 @@ class Estimator {
     // residuals_, jacobians_ and shape_points_ always hold the values at `state`: an accepted LM
     // step evaluates its trial with derivatives and keeps them, so the next step evaluates nothing.
     evaluate(points, state, residuals_, &jacobians_);
-    double sigma2 = std::max(residuals_.squaredNorm() / (3.0 * static_cast<double>(n)), square(options.min_sigma));
+    double sigma2 = std::max(initial_spread2(options.robust_initial_spread), square(options.min_sigma));
     double previous_nll = std::numeric_limits<double>::infinity();
     double lambda = 1e-3;
     int stalled = 0;
@@ -127,6 +134,17 @@ class Estimator {
 
  private:
   static double square(double x) { return x * x; }
+
+  // sigma^2 for the first E-step from residuals_ at the start.
+  double initial_spread2(bool robust) {
+    const Eigen::Index n = residuals_.size();
+    const double mean_based = residuals_.squaredNorm() / (3.0 * static_cast<double>(n));
+    if (!robust || n == 0) return mean_based;
+    squared_.assign(residuals_.data(), residuals_.data() + n);
+    for (double& r : squared_) r *= r;
+    std::nth_element(squared_.begin(), squared_.begin() + n / 2, squared_.end());
+    return std::min(mean_based, squared_[static_cast<std::size_t>(n / 2)]);
+  }
 
   void evaluate(const Eigen::Ref<const Points3>& points, const State& state, Eigen::VectorXd& out,
                 BatchJacobians<K>* jacobians) {
@@ -234,6 +252,7 @@ class Estimator {
   Eigen::Matrix<double, Eigen::Dynamic, N> rows_, weighted_rows_;
   Eigen::VectorXd residuals_, trial_, weights_;
   Eigen::ArrayXd log_in_, log_out_, t_;
+  std::vector<double> squared_;  // the start's squared residuals, for their median
 };
 
 }  // namespace tooluse::superquadric

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <numeric>
 #include <tuple>
@@ -36,10 +37,25 @@ inline std::string_view to_string(RecoveryCondition c) {
 
 /// How the protocol's surface is sampled: at equal arc length 0.2 (the project's sampler), or
 /// densely and then thinned to the centroid of each occupied cell of a 0.2-unit grid, as a voxel
-/// filter does (fewer, less regular points: a point's neighbours are 0.2 to 0.35 away).
-enum class RecoverySampling { arc_length, grid };
+/// filter does (fewer, less regular points: a point's neighbours are 0.2 to 0.35 away), or on a
+/// regular grid of the parametric form (η, ω) with as many points as the arc-length sampling has:
+/// points crowd at a sharp shape's edges and corners and thin out on its flat sides.
+enum class RecoverySampling { arc_length, grid, parametric_grid };
 
-inline std::string_view to_string(RecoverySampling s) { return s == RecoverySampling::grid ? "grid" : "arc-length"; }
+inline std::string_view to_string(RecoverySampling s) {
+  switch (s) {
+    case RecoverySampling::arc_length: return "arc-length";
+    case RecoverySampling::grid: return "grid";
+    case RecoverySampling::parametric_grid: return "parametric-grid";
+  }
+  return "unknown";
+}
+
+/// The surface of `m` at a regular (η, ω) grid: rings × segments points (η in [-π/2, π/2] by
+/// `rings`, ω in [-π, π) by `segments`).
+inline Points3 parametric_grid(const SuperquadricModel& m, int rings = 60, int segments = 120) {
+  return visit(m, [&](const auto& posed) { return Points3(triangle_mesh(posed, rings - 1, segments).vertices); });
+}
 
 /// The centroid of the points in each occupied cube of side `cell`, in the order of the cells.
 inline Points3 thin_on_grid(const Points3& points, double cell) {
@@ -88,7 +104,8 @@ inline Eigen::Vector3d uniform_vector(Rng& rng, double lo, double hi) {
 }
 
 /// One case of the protocol: e ~ U[0.004, 2.004], a ~ U[0.5, 2.5], random rotation,
-/// t ~ U[-0.1, 0.1]^3, surface sampled at arc length 0.2 (or thinned on a 0.2 grid); partial = the 60 % of points nearest a
+/// t ~ U[-0.1, 0.1]^3, surface sampled at arc length 0.2 (or thinned on a 0.2 grid, or on a
+/// parametric grid of as many points); partial = the 60 % of points nearest a
 /// random surface point; noise = U[-0.05 a1, 0.05 a1] per coordinate; outliers = N(t, 2 I), 40 %
 /// of the point count added. Clutter: 40 % added too, half uniform in the points' bounding box grown
 /// by half on each side, half from a Gaussian with the points' own mean and covariance.
@@ -105,8 +122,16 @@ inline RecoveryCase make_recovery_case(RecoveryCondition condition, std::uint64_
   m.world_T_shape.translation() = uniform_vector(rng, -0.1, 0.1);
   const Superellipsoid<double> shape{m.scale, m.e1, m.e2};
   constexpr double kSpacing = 0.2;
-  Points3 points = sampling == RecoverySampling::grid ? thin_on_grid(m.world_T_shape * sample_surface(shape, kSpacing / 8), kSpacing)
-                                                      : Points3(m.world_T_shape * sample_surface(shape, kSpacing));
+  Points3 points;
+  if (sampling == RecoverySampling::grid) {
+    points = thin_on_grid(m.world_T_shape * sample_surface(shape, kSpacing / 8), kSpacing);
+  } else {
+    points = m.world_T_shape * sample_surface(shape, kSpacing);
+    if (sampling == RecoverySampling::parametric_grid) {
+      const int rings = std::max(4, static_cast<int>(std::lround(std::sqrt(static_cast<double>(points.cols()) / 2.0))));
+      points = parametric_grid(m, rings, 2 * rings);
+    }
+  }
 
   const bool partial = condition == RecoveryCondition::partial || condition == RecoveryCondition::partial_noise ||
                        condition == RecoveryCondition::partial_noise_outliers || condition == RecoveryCondition::partial_noise_clutter;
@@ -152,6 +177,8 @@ inline RecoveryCase make_recovery_case(RecoveryCondition condition, std::uint64_
 }
 
 namespace detail {
+inline double square_of(double x) { return x * x; }
+
 inline double mean_nearest_distance(const Points3& from, const Points3& to) {
   double total = 0.0;
   for (Eigen::Index i = 0; i < from.cols(); ++i) total += std::sqrt((to.colwise() - from.col(i)).colwise().squaredNorm().minCoeff());
@@ -183,10 +210,43 @@ enum class RecoveryScoring { arc_length, parametric_grid };
 
 inline std::string_view to_string(RecoveryScoring s) { return s == RecoveryScoring::parametric_grid ? "parametric-grid" : "arc-length"; }
 
-/// The surface of `m` at a regular (η, ω) grid: rings × segments points.
-inline Points3 parametric_grid(const SuperquadricModel& m, int rings = 60, int segments = 120) {
-  return visit(m, [&](const auto& posed) { return Points3(triangle_mesh(posed, rings - 1, segments).vertices); });
+namespace detail {
+/// The mean distance from each point of `from` to its nearest point of `to`, found through a
+/// hash of cubic cells (side: 1/64 of the diagonal of `to`), searched ring by ring outwards until
+/// no nearer point can lie beyond the rings searched.
+inline double mean_nearest_distance_hashed(const Points3& from, const Points3& to) {
+  const Eigen::Vector3d low = to.rowwise().minCoeff(), high = to.rowwise().maxCoeff();
+  const double cell = std::max((high - low).norm() / 64.0, 1e-12);
+  using Key = std::tuple<long, long, long>;
+  auto key_of = [&](const Eigen::Vector3d& p) {
+    const Eigen::Vector3d c = ((p - low) / cell).array().floor();
+    return Key{static_cast<long>(c.x()), static_cast<long>(c.y()), static_cast<long>(c.z())};
+  };
+  std::map<Key, std::vector<Eigen::Index>> cells;
+  for (Eigen::Index j = 0; j < to.cols(); ++j) cells[key_of(to.col(j))].push_back(j);
+  const long span = 66;  // every cell of `to` lies within this many of any cell inside its box
+  double total = 0.0;
+  for (Eigen::Index i = 0; i < from.cols(); ++i) {
+    const Eigen::Vector3d p = from.col(i);
+    const auto [cx, cy, cz] = key_of(p);
+    double best2 = std::numeric_limits<double>::infinity();
+    for (long ring = 0;; ++ring) {
+      for (long x = cx - ring; x <= cx + ring; ++x)
+        for (long y = cy - ring; y <= cy + ring; ++y)
+          for (long z = cz - ring; z <= cz + ring; ++z) {
+            if (std::max({std::abs(x - cx), std::abs(y - cy), std::abs(z - cz)}) != ring) continue;  // the ring's shell only
+            const auto it = cells.find(Key{x, y, z});
+            if (it == cells.end()) continue;
+            for (const Eigen::Index j : it->second) best2 = std::min(best2, (to.col(j) - p).squaredNorm());
+          }
+      // a point beyond this ring is at least ring * cell away
+      if (best2 <= square_of(static_cast<double>(ring) * cell) || ring > span + std::abs(cx) + std::abs(cy) + std::abs(cz)) break;
+    }
+    total += std::sqrt(best2);
+  }
+  return total / static_cast<double>(from.cols());
 }
+}  // namespace detail
 
 /// recovery_error with the chosen scoring: arc length as above, or the mean of the two directed
 /// mean nearest-neighbour distances between the two 60 × 120 parametric grids, over the mean
@@ -194,7 +254,7 @@ inline Points3 parametric_grid(const SuperquadricModel& m, int rings = 60, int s
 inline double recovery_error(const SuperquadricModel& truth, const SuperquadricModel& fitted, RecoveryScoring scoring) {
   if (scoring == RecoveryScoring::arc_length) return recovery_error(truth, fitted);
   const Points3 a = parametric_grid(truth), b = parametric_grid(fitted);
-  return 0.5 * (detail::mean_nearest_distance(a, b) + detail::mean_nearest_distance(b, a)) / truth.scale.mean();
+  return 0.5 * (detail::mean_nearest_distance_hashed(a, b) + detail::mean_nearest_distance_hashed(b, a)) / truth.scale.mean();
 }
 
 }  // namespace tooluse::superquadric
