@@ -63,6 +63,12 @@ TEST_CASE("a '%' outside comments is refused before the URDF parser prints it as
   CHECK_NOTHROW(kin::parse_urdf("<!-- 100% made for the test -->" + robot(two_links + joint("fixed"))));
 }
 
+TEST_CASE("URDF text that is not UTF-8 is refused before the XML parser reads past it", "[kinematics][urdf][errors]") {
+  // TinyXML 2.6 read past its buffer on a broken multi-byte character in a name
+  CHECK_THROWS_WITH(kin::parse_urdf("<?xml><or\xee\xff igk=\"\x80\""), Contains("not valid UTF-8 at byte 10"));
+  CHECK_NOTHROW(kin::parse_urdf(robot(R"(<link name="a"><!-- größer, 大きい --></link><link name="b"/>)" + joint("fixed"))));
+}
+
 TEST_CASE("RobotModel::build checks trees made in code", "[kinematics][urdf]") {
   std::vector<kin::Link> links(3);
   links[0].name = "a";

@@ -99,8 +99,25 @@ inline void refuse_format_characters(std::string_view text, const std::string& s
   }
 }
 
+/// The byte where `text` stops being well-formed UTF-8, or npos. TinyXML 2.6, urdfdom's parser,
+/// steps past the end of its buffer on a malformed multi-byte character at the end of a name
+/// (found by fuzz_urdf), and XML must be well-formed in its encoding anyway.
+inline std::size_t first_invalid_utf8(std::string_view text) {
+  for (std::size_t i = 0; i < text.size();) {
+    const auto lead = static_cast<unsigned char>(text[i]);
+    const std::size_t length = lead < 0x80 ? 1 : (lead >> 5) == 0x6 ? 2 : (lead >> 4) == 0xe ? 3 : (lead >> 3) == 0x1e ? 4 : 0;
+    if (length == 0 || (length == 2 && lead < 0xc2) || i + length > text.size()) return i;
+    for (std::size_t k = 1; k < length; ++k)
+      if ((static_cast<unsigned char>(text[i + k]) >> 6) != 0x2) return i;
+    i += length;
+  }
+  return std::string_view::npos;
+}
+
 /// urdfdom's model of the text; its console messages are collected into the error.
 inline urdf::ModelInterfaceSharedPtr parse_with_urdfdom(std::string_view urdf_text, const std::string& source) {
+  if (const std::size_t bad = first_invalid_utf8(urdf_text); bad != std::string_view::npos)
+    throw Error(source + " is not valid UTF-8 at byte " + std::to_string(bad + 1));
   refuse_format_characters(urdf_text, source);
   urdf::ModelInterfaceSharedPtr urdf_model;
   std::string messages;
